@@ -1,0 +1,1 @@
+//! Response classification: damped, LCO, periodic, chaotic, divergent (no airfoil knowledge).

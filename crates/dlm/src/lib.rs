@@ -1,0 +1,1 @@
+//! Doublet-lattice unsteady aerodynamics for planar lifting surfaces (no structural knowledge).

@@ -1,0 +1,1 @@
+//! Verner 6(5) integrator with dense output and exact switching for piecewise-smooth systems (no aero knowledge).
