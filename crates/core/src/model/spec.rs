@@ -1,0 +1,285 @@
+//! Serde types of the model file.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ModelError;
+
+/// A whole model file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    /// The structural model.
+    pub structure: StructureSpec,
+    /// Unsteady aerodynamics; defaults to [`AeroSpec::default`].
+    #[serde(default)]
+    pub aero: AeroSpec,
+    /// The pitch freeplay; absent means the linear model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub freeplay: Option<FreeplaySpec>,
+    /// Modal reduction and rational-function approximation.
+    #[serde(default)]
+    pub reduction: ReductionSpec,
+}
+
+/// The structural model, selected by `"kind"`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum StructureSpec {
+    /// Uniform plate strip as Hermite (Euler–Bernoulli) beam elements along the chord, plus
+    /// plunge and pitch springs at the elastic axis.
+    Flexible(StripSpec),
+    /// The same strip with infinite bending stiffness: 2 DOF (h, α).
+    /// `elements`, `youngs_modulus` and `poisson_ratio` are accepted and ignored.
+    Rigid(StripSpec),
+    /// The classic non-dimensional 2-DOF typical section.
+    TypicalSection(TypicalSectionSpec),
+}
+
+/// A uniform plate strip (seed Fig. 2), per metre span.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StripSpec {
+    /// Chord `c`, m.
+    pub chord: f64,
+    /// Plate thickness `t`, m.
+    pub thickness: f64,
+    /// Elastic-axis position as a fraction of the chord from the leading edge (seed: 0.375).
+    pub elastic_axis: f64,
+    /// Young's modulus `E`, Pa (required for `flexible`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus: Option<f64>,
+    /// Poisson's ratio `ν`; the beam uses the plane-strain modulus `E' = E/(1 − ν²)`.
+    /// Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<f64>,
+    /// Material density, kg/m³.
+    pub density: f64,
+    /// Number of equal beam elements (required for `flexible`); a node must fall on the EA.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elements: Option<usize>,
+    /// Plunge spring `K_h` at the EA, N/m per metre span.
+    pub plunge_stiffness: f64,
+    /// Pitch spring `K_α` at the EA, N·m/rad per metre span.
+    pub pitch_stiffness: f64,
+    /// Modal damping ratio `ζ` applied to every mode (seed: 0.005, `g = 2ζ`). Default 0.
+    #[serde(default)]
+    pub damping_ratio: f64,
+}
+
+/// Non-dimensional typical section (Bisplinghoff/Hodges & Pierce notation).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TypicalSectionSpec {
+    /// Semichord `b`, m.
+    pub semichord: f64,
+    /// Mass ratio `μ = m/(πρb²)`, with `ρ` = `aero.air_density`.
+    pub mass_ratio: f64,
+    /// Elastic axis aft of mid-chord, in semichords.
+    pub a_h: f64,
+    /// Centre of gravity aft of the elastic axis, in semichords.
+    pub x_alpha: f64,
+    /// `r_α² = I_α/(m b²)`.
+    pub r_alpha_squared: f64,
+    /// `ω_h/ω_α`.
+    pub frequency_ratio: f64,
+    /// Uncoupled pitch frequency `ω_α`, rad/s.
+    pub pitch_frequency: f64,
+    /// Modal damping ratio `ζ` applied to every mode. Default 0.
+    #[serde(default)]
+    pub damping_ratio: f64,
+}
+
+/// Aerodynamic method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum AeroMethod {
+    /// Doublet lattice on a rectangular wing whose strips all move with z(x).
+    #[default]
+    Dlm,
+    /// Theodorsen strip theory (rigid sections only).
+    Theodorsen,
+}
+
+/// Lift-deficiency function used by Theodorsen strip theory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LiftDeficiency {
+    /// `C(k) = H₁⁽²⁾(k) / (H₁⁽²⁾(k) + i H₀⁽²⁾(k))`.
+    #[default]
+    Exact,
+    /// R. T. Jones: `C(k) ≈ 1 − 0.165·ik/(ik + 0.0455) − 0.335·ik/(ik + 0.3)`.
+    Jones,
+}
+
+/// Mach number: a fixed value, or `"matched"` (M = U/a at each speed).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum MachSpec {
+    /// A fixed Mach number, 0 ≤ M < 1.
+    Fixed(f64),
+    /// `"matched"`.
+    Matched(MatchedTag),
+}
+
+/// The literal string `"matched"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MatchedTag {
+    /// M = U/a.
+    Matched,
+}
+
+impl Default for MachSpec {
+    fn default() -> Self {
+        MachSpec::Fixed(0.0)
+    }
+}
+
+/// Unsteady aerodynamics options.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroSpec {
+    /// `"dlm"` (default) or `"theodorsen"`.
+    #[serde(default)]
+    pub method: AeroMethod,
+    /// Air density ρ, kg/m³. Default 1.225 (sea level).
+    #[serde(default = "default_air_density")]
+    pub air_density: f64,
+    /// Mach number or `"matched"`. Default 0 (the seed's rigid results match incompressible
+    /// strip theory).
+    #[serde(default)]
+    pub mach: MachSpec,
+    /// Speed of sound for `"matched"` Mach, m/s. Default 340.3.
+    #[serde(default = "default_speed_of_sound")]
+    pub speed_of_sound: f64,
+    /// Lift-deficiency function for Theodorsen strip theory. Default `"exact"`.
+    #[serde(default)]
+    pub lift_deficiency: LiftDeficiency,
+    /// DLM wing aspect ratio (full span / chord). Default 20 (seed).
+    #[serde(default = "default_aspect_ratio")]
+    pub aspect_ratio: f64,
+    /// DLM boxes along the chord. Default 10 (seed).
+    #[serde(default = "default_chordwise_boxes")]
+    pub chordwise_boxes: usize,
+    /// DLM boxes across the full span. Default 20 (seed).
+    #[serde(default = "default_spanwise_boxes")]
+    pub spanwise_boxes: usize,
+}
+
+fn default_air_density() -> f64 {
+    1.225
+}
+fn default_speed_of_sound() -> f64 {
+    340.3
+}
+fn default_aspect_ratio() -> f64 {
+    20.0
+}
+fn default_chordwise_boxes() -> usize {
+    10
+}
+fn default_spanwise_boxes() -> usize {
+    20
+}
+
+impl Default for AeroSpec {
+    fn default() -> Self {
+        AeroSpec {
+            method: AeroMethod::default(),
+            air_density: default_air_density(),
+            mach: MachSpec::default(),
+            speed_of_sound: default_speed_of_sound(),
+            lift_deficiency: LiftDeficiency::default(),
+            aspect_ratio: default_aspect_ratio(),
+            chordwise_boxes: default_chordwise_boxes(),
+            spanwise_boxes: default_spanwise_boxes(),
+        }
+    }
+}
+
+/// The pitch freeplay.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FreeplaySpec {
+    /// Half-gap `s` in degrees: the spring is slack for |α| ≤ s.
+    pub gap_deg: f64,
+}
+
+impl FreeplaySpec {
+    /// Half-gap in radians.
+    pub fn gap_rad(&self) -> f64 {
+        self.gap_deg.to_radians()
+    }
+}
+
+/// Modal reduction and rational-function approximation options.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReductionSpec {
+    /// Number of fictitious-mass modes kept (seed: 4). Default 4.
+    #[serde(default = "default_modes")]
+    pub modes: usize,
+    /// Number of lag roots of the Roger approximation (seed: 4). Default 4.
+    #[serde(default = "default_lag_roots")]
+    pub lag_roots: usize,
+    /// Fictitious inertia added to the pitch DOF, as a multiple of the section's pitch
+    /// inertia about the EA. Default 1000 (results are insensitive from 10² to 10⁶; see tests).
+    #[serde(default = "default_fictitious_inertia_ratio")]
+    pub fictitious_inertia_ratio: f64,
+    /// Reduced frequencies of the RFA fit; default: a grid spanning the flutter range.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reduced_frequencies: Option<Vec<f64>>,
+}
+
+fn default_modes() -> usize {
+    4
+}
+fn default_lag_roots() -> usize {
+    4
+}
+fn default_fictitious_inertia_ratio() -> f64 {
+    1000.0
+}
+
+impl Default for ReductionSpec {
+    fn default() -> Self {
+        ReductionSpec {
+            modes: default_modes(),
+            lag_roots: default_lag_roots(),
+            fictitious_inertia_ratio: default_fictitious_inertia_ratio(),
+            reduced_frequencies: None,
+        }
+    }
+}
+
+impl ModelSpec {
+    /// Parse and validate a model file's text.
+    ///
+    /// Errors name the field by its dotted path: `structure.chord must be > 0, got -1`.
+    pub fn from_json(text: &str) -> Result<ModelSpec, ModelError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let spec: ModelSpec =
+            serde_path_to_error::deserialize(de).map_err(|e| ModelError::Parse {
+                path: e.path().to_string(),
+                message: e.inner().to_string(),
+            })?;
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// Parse from an already parsed JSON value (e.g. a model inlined in a sweep spec).
+    pub fn from_value(value: serde_json::Value) -> Result<ModelSpec, ModelError> {
+        let spec: ModelSpec =
+            serde_path_to_error::deserialize(value).map_err(|e| ModelError::Parse {
+                path: e.path().to_string(),
+                message: e.inner().to_string(),
+            })?;
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// The freeplay half-gap in radians, 0 for the linear model.
+    pub fn gap_rad(&self) -> f64 {
+        self.freeplay.as_ref().map_or(0.0, FreeplaySpec::gap_rad)
+    }
+}

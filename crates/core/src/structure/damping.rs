@@ -1,0 +1,49 @@
+//! Modal damping (seed eq. 16).
+
+use nalgebra::DMatrix;
+
+use super::eigen::generalized_symmetric_eigen;
+use crate::error::ModelError;
+
+/// The damping matrix that gives every natural mode of `(K, M)` the damping ratio `ζ`:
+/// `C = M Φ diag(2ζω_i) Φᵀ M` with `Φ` the mass-normalized modes, so that
+/// `Φᵀ C Φ = diag(2ζω_i)` (seed eq. 16, `[GC] = 2[ζ][ω]` in the linear model's modes).
+pub fn modal_damping(
+    stiffness: &DMatrix<f64>,
+    mass: &DMatrix<f64>,
+    damping_ratio: f64,
+) -> Result<DMatrix<f64>, ModelError> {
+    let modes = generalized_symmetric_eigen(stiffness, mass)?;
+    let n = mass.nrows();
+    let diag = DMatrix::from_diagonal(&nalgebra::DVector::from_fn(n, |i, _| {
+        2.0 * damping_ratio * modes.frequencies[i]
+    }));
+    let mphi = mass * &modes.shapes;
+    Ok(&mphi * diag * mphi.transpose())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Φᵀ C Φ must be diagonal with 2ζω (1e-10 relative to its largest entry).
+    #[test]
+    fn damping_is_modal() {
+        let m = DMatrix::from_row_slice(3, 3, &[2.0, 0.3, 0.0, 0.3, 1.0, 0.1, 0.0, 0.1, 1.5]);
+        let k = DMatrix::from_row_slice(3, 3, &[5.0, -2.0, 0.0, -2.0, 4.0, -1.0, 0.0, -1.0, 3.0]);
+        let c = modal_damping(&k, &m, 0.02).unwrap();
+        let modes = generalized_symmetric_eigen(&k, &m).unwrap();
+        let g = modes.shapes.transpose() * &c * &modes.shapes;
+        let scale = g.amax();
+        for i in 0..3 {
+            for j in 0..3 {
+                let expected = if i == j {
+                    0.04 * modes.frequencies[i]
+                } else {
+                    0.0
+                };
+                assert!((g[(i, j)] - expected).abs() < 1e-10 * scale);
+            }
+        }
+    }
+}

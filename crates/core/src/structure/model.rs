@@ -1,0 +1,317 @@
+//! The full-order structural model built from a model file.
+
+use nalgebra::DMatrix;
+
+use super::beam::BeamMesh;
+use super::eigen::{generalized_symmetric_eigen, Modes};
+use crate::error::ModelError;
+use crate::model::{ModelSpec, StripSpec, StructureSpec};
+
+/// First free–free bending root `βL` of `cos βL · cosh βL = 1` (the seed's `1.506π`).
+pub const FREE_FREE_BETA_L: f64 = 4.730_040_744_862_704;
+
+/// Which structural idealisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StructureKind {
+    /// Hermite beam elements along the chord.
+    Flexible,
+    /// Rigid strip, 2 DOF.
+    Rigid,
+    /// Non-dimensional typical section, 2 DOF.
+    TypicalSection,
+}
+
+/// Uncoupled natural frequencies (seed eq. 22), rad/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UncoupledFrequencies {
+    /// `ω_α = √(K_α/I_α)`, `I_α` the section's pitch inertia about the EA.
+    pub pitch: f64,
+    /// `ω_h = √(K_h/m)`, `m` the section mass.
+    pub plunge: f64,
+    /// First free–free bending frequency `(βL)²·√(E'I/(m L³))`; `None` for 2-DOF kinds.
+    pub bending: Option<f64>,
+}
+
+/// The full-order linear structural model (per metre span) of a section with a pitch spring
+/// at the elastic axis.
+///
+/// `M ü + C u̇ + (K₀ + K_α e_α e_αᵀ) u = F`, where `K₀` is the nominal stiffness with the
+/// pitch spring removed (the freeplay's slack state), `e_α` the unit vector of the pitch DOF.
+#[derive(Debug, Clone)]
+pub struct StructuralModel {
+    /// The idealisation.
+    pub kind: StructureKind,
+    /// Chord `c`, m.
+    pub chord: f64,
+    /// Elastic-axis position from the leading edge, m.
+    pub elastic_axis_x: f64,
+    /// Mass matrix `M`.
+    pub mass: DMatrix<f64>,
+    /// Nominal stiffness `K₀` (pitch spring removed).
+    pub nominal_stiffness: DMatrix<f64>,
+    /// Pitch spring `K_α`, N·m/rad.
+    pub pitch_stiffness: f64,
+    /// Plunge spring `K_h`, N/m.
+    pub plunge_stiffness: f64,
+    /// Index of the pitch DOF `α` (slope at the EA).
+    pub pitch_dof: usize,
+    /// Index of the plunge DOF `h` (displacement at the EA).
+    pub plunge_dof: usize,
+    /// Modal damping ratio applied to every mode.
+    pub damping_ratio: f64,
+    /// Section mass `m`, kg.
+    pub section_mass: f64,
+    /// Pitch inertia about the EA `I_α`, kg·m².
+    pub pitch_inertia: f64,
+    /// The beam mesh (flexible kind only).
+    pub mesh: Option<BeamMesh>,
+}
+
+impl StructuralModel {
+    /// Build the full-order model from a validated spec. `air_density` is only used by the
+    /// typical section (`m = μπρb²`).
+    pub fn from_spec(spec: &ModelSpec) -> Result<StructuralModel, ModelError> {
+        spec.validate()?;
+        match &spec.structure {
+            StructureSpec::Flexible(s) => Ok(Self::flexible(s)),
+            StructureSpec::Rigid(s) => Ok(Self::rigid(s)),
+            StructureSpec::TypicalSection(t) => {
+                let b = t.semichord;
+                let m = t.mass_ratio * std::f64::consts::PI * spec.aero.air_density * b * b;
+                let static_moment = m * t.x_alpha * b;
+                let inertia = m * t.r_alpha_squared * b * b;
+                let pitch_stiffness = inertia * t.pitch_frequency.powi(2);
+                let plunge_stiffness = m * (t.frequency_ratio * t.pitch_frequency).powi(2);
+                Ok(Self::two_dof(
+                    StructureKind::TypicalSection,
+                    2.0 * b,
+                    b * (1.0 + t.a_h),
+                    [m, static_moment, inertia],
+                    plunge_stiffness,
+                    pitch_stiffness,
+                    t.damping_ratio,
+                ))
+            }
+        }
+    }
+
+    fn strip_mass_properties(s: &StripSpec) -> [f64; 3] {
+        let c = s.chord;
+        let mu = s.density * s.thickness;
+        let x_ea = s.elastic_axis * c;
+        // ∫₀ᶜ μ dx, ∫ μ(x − x_ea) dx, ∫ μ(x − x_ea)² dx.
+        let m = mu * c;
+        let static_moment = mu * (0.5 * c * c - x_ea * c);
+        let inertia = mu * ((c - x_ea).powi(3) + x_ea.powi(3)) / 3.0;
+        [m, static_moment, inertia]
+    }
+
+    fn two_dof(
+        kind: StructureKind,
+        chord: f64,
+        elastic_axis_x: f64,
+        [m, static_moment, inertia]: [f64; 3],
+        plunge_stiffness: f64,
+        pitch_stiffness: f64,
+        damping_ratio: f64,
+    ) -> StructuralModel {
+        let mass = DMatrix::from_row_slice(2, 2, &[m, static_moment, static_moment, inertia]);
+        let nominal_stiffness = DMatrix::from_row_slice(2, 2, &[plunge_stiffness, 0.0, 0.0, 0.0]);
+        StructuralModel {
+            kind,
+            chord,
+            elastic_axis_x,
+            mass,
+            nominal_stiffness,
+            pitch_stiffness,
+            plunge_stiffness,
+            pitch_dof: 1,
+            plunge_dof: 0,
+            damping_ratio,
+            section_mass: m,
+            pitch_inertia: inertia,
+            mesh: None,
+        }
+    }
+
+    fn rigid(s: &StripSpec) -> StructuralModel {
+        Self::two_dof(
+            StructureKind::Rigid,
+            s.chord,
+            s.elastic_axis * s.chord,
+            Self::strip_mass_properties(s),
+            s.plunge_stiffness,
+            s.pitch_stiffness,
+            s.damping_ratio,
+        )
+    }
+
+    fn flexible(s: &StripSpec) -> StructuralModel {
+        let elements = s.elements.expect("validated");
+        let e = s.youngs_modulus.expect("validated");
+        let nu = s.poisson_ratio.unwrap_or(0.0);
+        let mesh = BeamMesh {
+            length: s.chord,
+            elements,
+            mass_per_length: s.density * s.thickness,
+            bending_stiffness: e / (1.0 - nu * nu) * s.thickness.powi(3) / 12.0,
+        };
+        let (mass, mut nominal_stiffness) = mesh.assemble();
+        let ea_node = (s.elastic_axis * elements as f64).round() as usize;
+        let plunge_dof = 2 * ea_node;
+        nominal_stiffness[(plunge_dof, plunge_dof)] += s.plunge_stiffness;
+        let [m, _, inertia] = Self::strip_mass_properties(s);
+        StructuralModel {
+            kind: StructureKind::Flexible,
+            chord: s.chord,
+            elastic_axis_x: s.elastic_axis * s.chord,
+            mass,
+            nominal_stiffness,
+            pitch_stiffness: s.pitch_stiffness,
+            plunge_stiffness: s.plunge_stiffness,
+            pitch_dof: plunge_dof + 1,
+            plunge_dof,
+            damping_ratio: s.damping_ratio,
+            section_mass: m,
+            pitch_inertia: inertia,
+            mesh: Some(mesh),
+        }
+    }
+
+    /// Number of DOFs of the full-order model.
+    pub fn dofs(&self) -> usize {
+        self.mass.nrows()
+    }
+
+    /// Linear stiffness with the pitch spring in place, `K = K₀ + K_α e_α e_αᵀ`.
+    pub fn stiffness(&self) -> DMatrix<f64> {
+        let mut k = self.nominal_stiffness.clone();
+        k[(self.pitch_dof, self.pitch_dof)] += self.pitch_stiffness;
+        k
+    }
+
+    /// Natural modes of the full-order linear model (pitch spring in place).
+    pub fn linear_modes(&self) -> Result<Modes, ModelError> {
+        generalized_symmetric_eigen(&self.stiffness(), &self.mass)
+    }
+
+    /// Uncoupled frequencies of seed eq. (22).
+    pub fn uncoupled_frequencies(&self) -> UncoupledFrequencies {
+        UncoupledFrequencies {
+            pitch: (self.pitch_stiffness / self.pitch_inertia).sqrt(),
+            plunge: (self.plunge_stiffness / self.section_mass).sqrt(),
+            bending: self.mesh.as_ref().map(|mesh| {
+                FREE_FREE_BETA_L.powi(2)
+                    * (mesh.bending_stiffness / (self.section_mass * mesh.length.powi(3))).sqrt()
+            }),
+        }
+    }
+
+    /// Rows `(N(x), N'(x))` mapping the DOF vector to the displacement `z(x)` (positive
+    /// down) and slope `∂z/∂x` at chordwise position `x` (m from the leading edge): the
+    /// beam's Hermite shape functions, or `z = h + (x − x_ea)α` for the 2-DOF kinds.
+    pub fn interpolation(&self, x: f64) -> (Vec<f64>, Vec<f64>) {
+        match &self.mesh {
+            Some(mesh) => mesh.interpolation(x),
+            None => (vec![1.0, x - self.elastic_axis_x], vec![0.0, 1.0]),
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    pub(crate) fn seed_spec(kind: &str, pitch_stiffness: f64) -> ModelSpec {
+        ModelSpec::from_json(&format!(
+            r#"{{"structure": {{"kind": "{kind}", "chord": 0.156, "thickness": 0.002,
+            "elastic_axis": 0.375, "youngs_modulus": 71e9, "poisson_ratio": 0.33,
+            "density": 2700.0, "elements": 8, "plunge_stiffness": 5.0e5,
+            "pitch_stiffness": {pitch_stiffness}, "damping_ratio": 0.005}}}}"#
+        ))
+        .unwrap()
+    }
+
+    /// The seed prints ω_α/ω_h = 0.815 (K_α = 800) and 1.412 (2400), ω_b/ω_h = 3.74, each to
+    /// three digits: a tolerance of half a unit in the last digit (5e-4; 0.01 for ω_b/ω_h as
+    /// the issue states) checks the material constants of PHYSICS.md reproduce them.
+    #[test]
+    fn seed_frequency_ratios() {
+        for (ka, ratio) in [(800.0, 0.815), (2400.0, 1.412)] {
+            let m = StructuralModel::from_spec(&seed_spec("flexible", ka)).unwrap();
+            let u = m.uncoupled_frequencies();
+            assert!(
+                (u.pitch / u.plunge - ratio).abs() < 5e-4,
+                "{}",
+                u.pitch / u.plunge
+            );
+            let rb = u.bending.unwrap() / u.plunge;
+            assert!((rb - 3.74).abs() < 0.01, "ω_b/ω_h = {rb}");
+            // Rigid and flexible strips share the section properties.
+            let r = StructuralModel::from_spec(&seed_spec("rigid", ka)).unwrap();
+            let ur = r.uncoupled_frequencies();
+            assert!((ur.pitch - u.pitch).abs() < 1e-9 * u.pitch);
+            assert!(ur.bending.is_none());
+        }
+    }
+
+    /// The FE mass matrix integrates the rigid motion z = h + (x − x_ea)α exactly, so its
+    /// projection equals the rigid model's 2×2 mass matrix (1e-12 relative).
+    #[test]
+    fn flexible_mass_projects_to_rigid_mass() {
+        let f = StructuralModel::from_spec(&seed_spec("flexible", 2400.0)).unwrap();
+        let r = StructuralModel::from_spec(&seed_spec("rigid", 2400.0)).unwrap();
+        let n = f.dofs();
+        let mut t = DMatrix::zeros(n, 2);
+        let mesh = f.mesh.as_ref().unwrap();
+        for i in 0..=mesh.elements {
+            t[(2 * i, 0)] = 1.0;
+            t[(2 * i, 1)] = mesh.node_position(i) - f.elastic_axis_x;
+            t[(2 * i + 1, 1)] = 1.0;
+        }
+        let projected = t.transpose() * &f.mass * &t;
+        assert!((projected - &r.mass).norm() < 1e-12 * r.mass.norm());
+        let kp = t.transpose() * f.stiffness() * &t;
+        assert!((kp - r.stiffness()).norm() < 1e-9 * r.stiffness().norm());
+    }
+
+    /// Rigid limit: stiffening the beam by 10⁴ moves the bending mode up by 100× and leaves
+    /// the two section modes within (ω/ω_b)² ≈ 1e-5 of the rigid model: 1e-4 relative.
+    #[test]
+    fn stiff_beam_reproduces_rigid_model() {
+        for ka in [800.0, 2400.0] {
+            let mut spec = seed_spec("flexible", ka);
+            if let StructureSpec::Flexible(s) = &mut spec.structure {
+                s.youngs_modulus = Some(71e9 * 1e4);
+            }
+            let f = StructuralModel::from_spec(&spec)
+                .unwrap()
+                .linear_modes()
+                .unwrap();
+            let r = StructuralModel::from_spec(&seed_spec("rigid", ka))
+                .unwrap()
+                .linear_modes()
+                .unwrap();
+            for j in 0..2 {
+                let rel = (f.frequencies[j] - r.frequencies[j]).abs() / r.frequencies[j];
+                assert!(rel < 1e-4, "K_α={ka} mode {j}: {rel}");
+            }
+        }
+    }
+
+    /// The typical section reproduces its own definition: uncoupled ω_α and ω_h/ω_α.
+    #[test]
+    fn typical_section_uncoupled_frequencies() {
+        let spec = ModelSpec::from_json(
+            r#"{"structure": {"kind":"typical_section","semichord":1.0,"mass_ratio":20,
+            "a_h":-0.2,"x_alpha":0.1,"r_alpha_squared":0.24,"frequency_ratio":0.4,
+            "pitch_frequency":1.0}}"#,
+        )
+        .unwrap();
+        let m = StructuralModel::from_spec(&spec).unwrap();
+        let u = m.uncoupled_frequencies();
+        assert!((u.pitch - 1.0).abs() < 1e-12);
+        assert!((u.plunge - 0.4).abs() < 1e-12);
+        assert!((m.elastic_axis_x - 0.8).abs() < 1e-15);
+    }
+}
