@@ -1,0 +1,203 @@
+//! The 0–1 test for chaos (Gottwald & Melbourne 2004, 2009), correlation method.
+//!
+//! For an observable sequence φ(j) (here the Poincaré section values) and a frequency c,
+//! the translation variables p_c(n) = Σ_{j≤n} φ(j) cos(jc), q_c(n) = Σ_{j≤n} φ(j) sin(jc)
+//! stay bounded for regular dynamics and behave like a Brownian motion for chaotic
+//! dynamics. The mean-square displacement M_c(n) (n ≤ N/10), with the oscillatory term
+//! removed by subtracting the mean of φ, grows linearly only for chaos; K_c is the
+//! correlation of M_c(n) with n, and K is the median of K_c over random c ∈ (π/5, 4π/5).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_finite, require, ClassifyError};
+use crate::rng::SplitMix64;
+
+/// Settings for [`zero_one_test`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ZeroOneOptions {
+    /// Number of random frequencies c.
+    pub n_c: usize,
+    /// Seed of the generator drawing c.
+    pub seed: u64,
+    /// Largest lag as a fraction of the sequence length (0.1 in Gottwald & Melbourne).
+    pub lag_fraction: f64,
+    /// Minimum sequence length accepted.
+    pub min_points: usize,
+    /// Only the last `max_points` entries are used (cost is O(n_c · N² · lag_fraction)).
+    pub max_points: usize,
+}
+
+impl Default for ZeroOneOptions {
+    fn default() -> Self {
+        Self {
+            n_c: 100,
+            seed: 0x5eed_0001,
+            lag_fraction: 0.1,
+            min_points: 100,
+            max_points: 2000,
+        }
+    }
+}
+
+impl ZeroOneOptions {
+    /// Check every field; returns `self` unchanged when valid.
+    pub fn validated(self) -> Result<Self, ClassifyError> {
+        require(self.n_c >= 1, "n_c", || {
+            format!("must be at least 1, got {}", self.n_c)
+        })?;
+        require(
+            self.lag_fraction > 0.0 && self.lag_fraction <= 0.5,
+            "lag_fraction",
+            || format!("must be in (0, 0.5], got {}", self.lag_fraction),
+        )?;
+        require(self.min_points >= 20, "min_points", || {
+            format!("must be at least 20, got {}", self.min_points)
+        })?;
+        require(self.max_points >= self.min_points, "max_points", || {
+            format!(
+                "must be at least min_points = {}, got {}",
+                self.min_points, self.max_points
+            )
+        })?;
+        Ok(self)
+    }
+}
+
+/// Result of the 0–1 test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ZeroOneResult {
+    /// Median of K_c: ≈ 0 for regular (periodic or quasi-periodic), ≈ 1 for chaotic.
+    pub k: f64,
+    /// Inter-quartile range of K_c, a spread indicator.
+    pub k_iqr: f64,
+    /// Number of sequence points used.
+    pub points: usize,
+}
+
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let ma = a.iter().sum::<f64>() / n;
+    let mb = b.iter().sum::<f64>() / n;
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma) * (x - ma);
+        sbb += (y - mb) * (y - mb);
+    }
+    if saa <= 0.0 || sbb <= 0.0 {
+        0.0
+    } else {
+        sab / (saa * sbb).sqrt()
+    }
+}
+
+/// K_c for one frequency `c` on the mean-free sequence `phi`.
+fn k_c(phi: &[f64], c: f64, ncut: usize) -> f64 {
+    let n = phi.len();
+    let mut p = vec![0.0; n + 1];
+    let mut q = vec![0.0; n + 1];
+    for j in 0..n {
+        let a = (j + 1) as f64 * c;
+        p[j + 1] = p[j] + phi[j] * a.cos();
+        q[j + 1] = q[j] + phi[j] * a.sin();
+    }
+    let lags: Vec<f64> = (1..=ncut).map(|l| l as f64).collect();
+    let msd: Vec<f64> = (1..=ncut)
+        .map(|l| {
+            let m = n - l;
+            let s: f64 = (0..m)
+                .map(|j| {
+                    let dp = p[j + l] - p[j];
+                    let dq = q[j + l] - q[j];
+                    dp * dp + dq * dq
+                })
+                .sum();
+            s / m as f64
+        })
+        .collect();
+    correlation(&lags, &msd)
+}
+
+/// Run the 0–1 test on the sequence `phi` (e.g. successive Poincaré section values).
+pub fn zero_one_test(phi: &[f64], opts: &ZeroOneOptions) -> Result<ZeroOneResult, ClassifyError> {
+    let opts = opts.clone().validated()?;
+    check_finite("phi", phi)?;
+    if phi.len() < opts.min_points {
+        return Err(ClassifyError::TooFewSamples {
+            field: "phi",
+            got: phi.len(),
+            need: opts.min_points,
+        });
+    }
+    let phi = &phi[phi.len().saturating_sub(opts.max_points)..];
+    let mean = phi.iter().sum::<f64>() / phi.len() as f64;
+    let centred: Vec<f64> = phi.iter().map(|v| v - mean).collect();
+    let ncut = ((phi.len() as f64 * opts.lag_fraction) as usize).max(2);
+    let mut rng = SplitMix64::new(opts.seed);
+    let lo = std::f64::consts::PI / 5.0;
+    let hi = 4.0 * std::f64::consts::PI / 5.0;
+    let mut ks: Vec<f64> = (0..opts.n_c)
+        .map(|_| k_c(&centred, lo + (hi - lo) * rng.uniform(), ncut))
+        .collect();
+    ks.sort_by(f64::total_cmp);
+    let q = |f: f64| ks[((ks.len() - 1) as f64 * f).round() as usize];
+    Ok(ZeroOneResult {
+        k: q(0.5),
+        k_iqr: q(0.75) - q(0.25),
+        points: phi.len(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn logistic(r: f64, n: usize) -> Vec<f64> {
+        let mut x = 0.3;
+        for _ in 0..1000 {
+            x = r * x * (1.0 - x);
+        }
+        (0..n)
+            .map(|_| {
+                x = r * x * (1.0 - x);
+                x
+            })
+            .collect()
+    }
+
+    #[test]
+    fn logistic_map_chaotic_and_periodic() {
+        // Gottwald & Melbourne (2009) report K ≈ 1 (> 0.95) for r = 3.97 and K ≈ 0 for
+        // periodic windows with N = 2000; we use 1000 points and accept > 0.9 / < 0.1.
+        let o = ZeroOneOptions::default();
+        let chaos = zero_one_test(&logistic(3.97, 1000), &o).unwrap();
+        let p4 = zero_one_test(&logistic(3.5, 1000), &o).unwrap();
+        eprintln!("0-1 K: r=3.97 {:.3}, r=3.5 {:.3}", chaos.k, p4.k);
+        assert!(chaos.k > 0.9, "{chaos:?}");
+        assert!(p4.k < 0.1, "{p4:?}");
+    }
+
+    #[test]
+    fn quasi_periodic_sequence_is_regular() {
+        // φ(j) = cos(2π ρ j) + 0.5 cos(4π ρ j), ρ = golden mean: a circle rotation.
+        let rho = (5f64.sqrt() - 1.0) / 2.0;
+        let v: Vec<f64> = (0..1000)
+            .map(|j| {
+                let a = std::f64::consts::TAU * rho * j as f64;
+                a.cos() + 0.5 * (2.0 * a).cos()
+            })
+            .collect();
+        let r = zero_one_test(&v, &ZeroOneOptions::default()).unwrap();
+        eprintln!("0-1 K quasi-periodic {:.3}", r.k);
+        assert!(r.k < 0.2, "{r:?}");
+    }
+
+    #[test]
+    fn too_short_sequence_is_an_error() {
+        let e = zero_one_test(&[1.0; 10], &ZeroOneOptions::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "too few samples in `phi`: got 10, need at least 100"
+        );
+    }
+}
