@@ -130,10 +130,8 @@ impl BeamMesh {
         let mut z = vec![0.0; n];
         let mut dz = vec![0.0; n];
         let o = HERMITE_DOFS_PER_NODE * e;
-        for i in 0..4 {
-            z[o + i] = shape[i];
-            dz[o + i] = slope[i];
-        }
+        z[o..o + 4].copy_from_slice(&shape);
+        dz[o..o + 4].copy_from_slice(&slope);
         (z, dz)
     }
 }

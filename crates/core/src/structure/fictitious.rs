@@ -178,8 +178,8 @@ mod tests {
         assert_eq!(b.len(), 2);
         let full = model.linear_modes().unwrap();
         let reduced = b.linear_frequencies(&model).unwrap();
-        for j in 0..2 {
-            assert!((reduced[j] - full.frequencies[j]).abs() < 1e-10 * full.frequencies[j]);
+        for (r, f) in reduced.iter().zip(&full.frequencies) {
+            assert!((r - f).abs() < 1e-10 * f);
         }
     }
 }
