@@ -1,1 +1,45 @@
-fn main() {}
+//! `freeplay`: nonlinear aeroelastic analysis of airfoils with freeplay.
+//!
+//! Exit codes: 0 success, 2 bad input (unreadable or invalid file, bad arguments),
+//! 1 any other failure.
+
+mod commands;
+mod input;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Nonlinear aeroelastic analysis of a chordwise-flexible airfoil with a pitch freeplay
+/// (after Kim & Lee, J. Sound Vib. 193(4), 1996).
+#[derive(Debug, Parser)]
+#[command(name = "freeplay", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Natural frequencies of the linear model, the uncoupled ones and the fictitious-mass
+    /// reduced model's.
+    Modes(commands::modes::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Modes(args) => commands::modes::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            if error.downcast_ref::<input::InputError>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

@@ -22,7 +22,7 @@ pub struct ModelSpec {
 }
 
 /// The structural model, selected by `"kind"`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum StructureSpec {
     /// Uniform plate strip as Hermite (Euler–Bernoulli) beam elements along the chord, plus
@@ -33,6 +33,69 @@ pub enum StructureSpec {
     Rigid(StripSpec),
     /// The classic non-dimensional 2-DOF typical section.
     TypicalSection(TypicalSectionSpec),
+}
+
+/// Marks a nested field path inside a serde error message, so that [`parse_error`] can
+/// splice it onto the outer path (`structure` + `plunge_stiffness`).
+const NESTED_PATH: char = '\u{1}';
+
+impl<'de> Deserialize<'de> for StructureSpec {
+    /// By hand rather than serde's internally tagged enum, whose buffering loses the path of
+    /// the offending field: errors name `structure.<field>`.
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let mut map = serde_json::Map::<String, serde_json::Value>::deserialize(deserializer)?;
+        let kind = match map.remove("kind") {
+            Some(serde_json::Value::String(kind)) => kind,
+            Some(other) => {
+                return Err(D::Error::custom(format!(
+                    "{NESTED_PATH}kind{NESTED_PATH}must be a string, got {other}"
+                )))
+            }
+            None => return Err(D::Error::missing_field("kind")),
+        };
+        fn inner<T: serde::de::DeserializeOwned, E: Error>(
+            map: serde_json::Map<String, serde_json::Value>,
+        ) -> Result<T, E> {
+            serde_path_to_error::deserialize(serde_json::Value::Object(map)).map_err(|e| {
+                E::custom(format!(
+                    "{NESTED_PATH}{}{NESTED_PATH}{}",
+                    e.path(),
+                    e.inner()
+                ))
+            })
+        }
+        match kind.as_str() {
+            "flexible" => inner(map).map(StructureSpec::Flexible),
+            "rigid" => inner(map).map(StructureSpec::Rigid),
+            "typical_section" => inner(map).map(StructureSpec::TypicalSection),
+            other => Err(D::Error::unknown_variant(
+                other,
+                &["flexible", "rigid", "typical_section"],
+            )),
+        }
+    }
+}
+
+/// Turn a path-tracking serde error into [`ModelError::Parse`] with the full dotted path.
+fn parse_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> ModelError {
+    let outer = e.path().to_string();
+    let message = e.inner().to_string();
+    let mut parts = message.splitn(3, NESTED_PATH);
+    match (parts.next(), parts.next(), parts.next()) {
+        (Some(_), Some(inner_path), Some(rest)) => ModelError::Parse {
+            path: if inner_path == "." {
+                outer
+            } else {
+                format!("{outer}.{inner_path}")
+            },
+            message: rest.to_string(),
+        },
+        _ => ModelError::Parse {
+            path: outer,
+            message,
+        },
+    }
 }
 
 /// A uniform plate strip (seed Fig. 2), per metre span.
@@ -258,22 +321,14 @@ impl ModelSpec {
     /// Errors name the field by its dotted path: `structure.chord must be > 0, got -1`.
     pub fn from_json(text: &str) -> Result<ModelSpec, ModelError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let spec: ModelSpec =
-            serde_path_to_error::deserialize(de).map_err(|e| ModelError::Parse {
-                path: e.path().to_string(),
-                message: e.inner().to_string(),
-            })?;
+        let spec: ModelSpec = serde_path_to_error::deserialize(de).map_err(parse_error)?;
         spec.validate()?;
         Ok(spec)
     }
 
     /// Parse from an already parsed JSON value (e.g. a model inlined in a sweep spec).
     pub fn from_value(value: serde_json::Value) -> Result<ModelSpec, ModelError> {
-        let spec: ModelSpec =
-            serde_path_to_error::deserialize(value).map_err(|e| ModelError::Parse {
-                path: e.path().to_string(),
-                message: e.inner().to_string(),
-            })?;
+        let spec: ModelSpec = serde_path_to_error::deserialize(value).map_err(parse_error)?;
         spec.validate()?;
         Ok(spec)
     }

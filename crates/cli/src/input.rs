@@ -1,0 +1,25 @@
+//! Reading user input: failures here exit with code 2.
+
+use std::fmt;
+use std::path::Path;
+
+use freeplay_core::ModelSpec;
+
+/// A problem with what the user gave us (file, JSON, values): exit code 2.
+#[derive(Debug)]
+pub struct InputError(pub String);
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// Read and validate a model file; every error names the file and the field.
+pub fn read_model(path: &Path) -> Result<ModelSpec, InputError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError(format!("cannot read model file {}: {e}", path.display())))?;
+    ModelSpec::from_json(&text).map_err(|e| InputError(format!("{}: {e}", path.display())))
+}
