@@ -1,1 +1,27 @@
-fn main() {}
+//! Influence-matrix assembly time: AR 20 rectangular wing, 10 × 10 half-wing boxes,
+//! symmetric, M = 0.5, k = 0.5, quartic kernel.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use freeplay_dlm::{influence_matrix, DlmOptions, RectangularWing};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let lat = RectangularWing::new(1.0, 10.0, 10, 10)
+        .unwrap()
+        .half_lattice()
+        .unwrap();
+    let opts = DlmOptions::new(0.5, 0.5).unwrap();
+    c.bench_function("influence_10x10_half_ar20", |b| {
+        b.iter(|| influence_matrix(black_box(&lat), black_box(&opts)).unwrap())
+    });
+    let lat20 = RectangularWing::new(1.0, 10.0, 10, 20)
+        .unwrap()
+        .half_lattice()
+        .unwrap();
+    c.bench_function("influence_10x20_half_ar20", |b| {
+        b.iter(|| influence_matrix(black_box(&lat20), black_box(&opts)).unwrap())
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
