@@ -14,6 +14,7 @@
 //!
 //! This crate does no I/O: model files are parsed from strings.
 
+pub mod aero;
 pub mod error;
 pub mod freeplay;
 pub mod model;
