@@ -19,7 +19,10 @@ C=[ev(x) for x in arr('C').split(',') if x.strip()]
 BH=[ev(x) for x in arr('B_HAT').split(',') if x.strip()]
 E=[ev(x) for x in arr('E').split(',') if x.strip()]
 rows=re.findall(r'\[(A\w+|z)(?:, (?:A\w+|z))*\]',src)
-Arows=re.findall(r'\n        \[((?:A\w+|z)(?:, (?:A\w+|z))*)\]',src)
+Ablk=src[src.index('pub const A:'):]
+Ablk=Ablk[:Ablk.index('};')]
+Ablk=re.sub(r'\s+',' ',Ablk)
+Arows=[r.strip().rstrip(',') for r in re.findall(r'\[ ?((?:A\w+|z)(?:, (?:A\w+|z))*,?) ?\]',Ablk)]
 A=[[consts[t] if t!='z' else F(0) for t in r.split(', ')] for r in Arows]
 assert len(A)==12
 B=A[8][:9]
