@@ -6,7 +6,7 @@
 //! a companion trajectory, the largest Lyapunov exponent ([`lyapunov`]) — and combines them
 //! into a [`ResponseClass`] with an auditable [`Classification`] ([`classify()`]).
 
-// pub mod classify;
+pub mod classify;
 pub mod envelope;
 pub mod error;
 pub mod lyapunov;
@@ -18,7 +18,7 @@ pub mod spectrum;
 mod testutil;
 pub mod zero_one;
 
-// pub use classify::{classify, Classification, ClassifyOptions, ResponseClass, ResponseInput};
+pub use classify::{classify, Classification, ClassifyOptions, ResponseClass, ResponseInput};
 pub use envelope::{envelope, Envelope};
 pub use error::ClassifyError;
 pub use lyapunov::{
@@ -26,4 +26,4 @@ pub use lyapunov::{
 };
 pub use poincare::{detect_period, PeriodEstimate, Section, SectionPoint};
 pub use spectrum::{spectral_features, SpectralFeatures, SpectralPeak, Spectrum, SpectrumOptions};
-pub use zero_one::{zero_one_test, ZeroOneOptions, ZeroOneResult};
+pub use zero_one::{zero_one_test, zero_one_test_noisy, ZeroOneOptions, ZeroOneResult};

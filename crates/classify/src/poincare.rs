@@ -22,6 +22,11 @@ pub struct Section {
     pub maxima: Vec<SectionPoint>,
     /// Local minima.
     pub minima: Vec<SectionPoint>,
+    /// Estimated variance of the section values due to sampling noise (pooled residual
+    /// variance of the refinement fits times the leverage at the vertex, averaged);
+    /// 0 for caller-supplied crossings. Used to correct the 0–1 test for noise.
+    #[serde(default)]
+    pub noise_var: f64,
 }
 
 impl Section {
@@ -43,7 +48,11 @@ impl Section {
         }
         maxima.sort_by(|a, b| a.t.total_cmp(&b.t));
         minima.sort_by(|a, b| a.t.total_cmp(&b.t));
-        Ok(Self { maxima, minima })
+        Ok(Self {
+            maxima,
+            minima,
+            noise_var: 0.0,
+        })
     }
 
     /// Locate the extrema of a sampled signal (uniform or non-uniform time steps).
@@ -75,6 +84,7 @@ impl Section {
             SeekMin,
         }
         let mut mode = Mode::Unknown;
+        let mut fits: Vec<Fit> = Vec::new();
         let (mut ihi, mut ilo) = (0usize, 0usize);
         for i in 1..y.len() {
             match mode {
@@ -98,8 +108,9 @@ impl Section {
                         ihi = i;
                     }
                     if y[ihi] - y[i] > h {
-                        if let Some(p) = refine(t, y, ihi, w, 1.0) {
-                            sec.maxima.push(p);
+                        if let Some(f) = refine(t, y, ihi, w, 1.0) {
+                            sec.maxima.push(f.point);
+                            fits.push(f);
                         }
                         mode = Mode::SeekMin;
                         ilo = i;
@@ -110,14 +121,21 @@ impl Section {
                         ilo = i;
                     }
                     if y[i] - y[ilo] > h {
-                        if let Some(p) = refine(t, y, ilo, w, -1.0) {
-                            sec.minima.push(p);
+                        if let Some(f) = refine(t, y, ilo, w, -1.0) {
+                            sec.minima.push(f.point);
+                            fits.push(f);
                         }
                         mode = Mode::SeekMax;
                         ihi = i;
                     }
                 }
             }
+        }
+        let rss: f64 = fits.iter().map(|f| f.rss).sum();
+        let dof: usize = fits.iter().map(|f| f.dof).sum();
+        if dof > 0 && !fits.is_empty() {
+            let lev = fits.iter().map(|f| f.leverage).sum::<f64>() / fits.len() as f64;
+            sec.noise_var = rss / dof as f64 * lev;
         }
         Ok(sec)
     }
@@ -127,6 +145,7 @@ impl Section {
         Section {
             maxima: self.maxima.iter().copied().filter(|p| p.t >= t0).collect(),
             minima: self.minima.iter().copied().filter(|p| p.t >= t0).collect(),
+            noise_var: self.noise_var,
         }
     }
 
@@ -153,8 +172,19 @@ impl Section {
     }
 }
 
+/// Result of refining one extremum.
+struct Fit {
+    point: SectionPoint,
+    /// Residual sum of squares of the parabola fit.
+    rss: f64,
+    /// Degrees of freedom of the residual (points − 3).
+    dof: usize,
+    /// xᵀ(XᵀX)⁻¹x at the vertex: the fitted value's variance per unit noise variance.
+    leverage: f64,
+}
+
 /// Least-squares parabola around sample `k`; `sign` is +1 for a maximum, −1 for a minimum.
-fn refine(t: &[f64], y: &[f64], k: usize, w: f64, sign: f64) -> Option<SectionPoint> {
+fn refine(t: &[f64], y: &[f64], k: usize, w: f64, sign: f64) -> Option<Fit> {
     if k == 0 || k + 1 >= y.len() {
         return None; // an extremum at the boundary is not a zero of ẏ
     }
@@ -184,9 +214,13 @@ fn refine(t: &[f64], y: &[f64], k: usize, w: f64, sign: f64) -> Option<SectionPo
         r2 += v * s * s;
     }
     let m = [[s0, s1, s2], [s1, s2, s3], [s2, s3, s4]];
-    let rhs = [r0, r1, r2];
-    let fallback = SectionPoint { t: t[k], y: y[k] };
-    let Some([a, b, c]) = solve3(m, rhs) else {
+    let fallback = Fit {
+        point: SectionPoint { t: t[k], y: y[k] },
+        rss: 0.0,
+        dof: 0,
+        leverage: 0.0,
+    };
+    let Some([a, b, c]) = solve3(m, [r0, r1, r2]) else {
         return Some(fallback);
     };
     if c * sign >= 0.0 {
@@ -195,9 +229,23 @@ fn refine(t: &[f64], y: &[f64], k: usize, w: f64, sign: f64) -> Option<SectionPo
     let sl = (t[l] - t[k]) / scale;
     let sr = (t[r] - t[k]) / scale;
     let s = (-b / (2.0 * c)).clamp(sl, sr);
-    Some(SectionPoint {
-        t: t[k] + s * scale,
-        y: y[k] + a + b * s + c * s * s,
+    let rss: f64 = (l..=r)
+        .map(|i| {
+            let si = (t[i] - t[k]) / scale;
+            let e = y[i] - y[k] - (a + b * si + c * si * si);
+            e * e
+        })
+        .sum();
+    let x = [1.0, s, s * s];
+    let leverage = solve3(m, x).map_or(0.0, |z| x[0] * z[0] + x[1] * z[1] + x[2] * z[2]);
+    Some(Fit {
+        point: SectionPoint {
+            t: t[k] + s * scale,
+            y: y[k] + a + b * s + c * s * s,
+        },
+        rss,
+        dof: r + 1 - l - 3,
+        leverage,
     })
 }
 
@@ -353,6 +401,7 @@ mod tests {
     #[test]
     fn period_detection_on_synthetic_sequences() {
         let mk = |v: Vec<f64>| Section {
+            noise_var: 0.0,
             maxima: v
                 .iter()
                 .enumerate()

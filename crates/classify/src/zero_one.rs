@@ -91,8 +91,10 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     }
 }
 
-/// K_c for one frequency `c` on the mean-free sequence `phi`.
-fn k_c(phi: &[f64], c: f64, ncut: usize) -> f64 {
+/// K_c for one frequency `c` on the mean-free sequence `phi`, whose entries carry
+/// independent noise of variance `noise_var` (its diffusive contribution n·noise_var to the
+/// mean-square displacement is removed).
+fn k_c(phi: &[f64], c: f64, ncut: usize, noise_var: f64) -> f64 {
     let n = phi.len();
     let mut p = vec![0.0; n + 1];
     let mut q = vec![0.0; n + 1];
@@ -112,7 +114,7 @@ fn k_c(phi: &[f64], c: f64, ncut: usize) -> f64 {
                     dp * dp + dq * dq
                 })
                 .sum();
-            s / m as f64
+            s / m as f64 - l as f64 * noise_var
         })
         .collect();
     correlation(&lags, &msd)
@@ -120,6 +122,23 @@ fn k_c(phi: &[f64], c: f64, ncut: usize) -> f64 {
 
 /// Run the 0–1 test on the sequence `phi` (e.g. successive Poincaré section values).
 pub fn zero_one_test(phi: &[f64], opts: &ZeroOneOptions) -> Result<ZeroOneResult, ClassifyError> {
+    zero_one_test_noisy(phi, 0.0, opts)
+}
+
+/// The 0–1 test on a sequence whose entries carry independent measurement noise of
+/// variance `noise_var` (e.g. [`crate::Section::noise_var`]): independent noise alone
+/// makes the mean-square displacement grow like n·noise_var, which the plain test reads as
+/// chaos; that term is subtracted before the correlation is taken.
+pub fn zero_one_test_noisy(
+    phi: &[f64],
+    noise_var: f64,
+    opts: &ZeroOneOptions,
+) -> Result<ZeroOneResult, ClassifyError> {
+    require(
+        noise_var >= 0.0 && noise_var.is_finite(),
+        "noise_var",
+        || format!("must be non-negative and finite, got {noise_var}"),
+    )?;
     let opts = opts.clone().validated()?;
     check_finite("phi", phi)?;
     if phi.len() < opts.min_points {
@@ -137,7 +156,7 @@ pub fn zero_one_test(phi: &[f64], opts: &ZeroOneOptions) -> Result<ZeroOneResult
     let lo = std::f64::consts::PI / 5.0;
     let hi = 4.0 * std::f64::consts::PI / 5.0;
     let mut ks: Vec<f64> = (0..opts.n_c)
-        .map(|_| k_c(&centred, lo + (hi - lo) * rng.uniform(), ncut))
+        .map(|_| k_c(&centred, lo + (hi - lo) * rng.uniform(), ncut, noise_var))
         .collect();
     ks.sort_by(f64::total_cmp);
     let q = |f: f64| ks[((ks.len() - 1) as f64 * f).round() as usize];
@@ -199,5 +218,39 @@ mod tests {
             e.to_string(),
             "too few samples in `phi`: got 10, need at least 100"
         );
+    }
+}
+
+#[cfg(test)]
+mod noise_tests {
+    use super::*;
+
+    #[test]
+    fn noise_correction_restores_regular_k() {
+        // Period-2 sequence ±0.15 with noise σ = 0.03 (20% of the half-split): the plain
+        // test drifts towards chaos (K ≈ 0.4), the corrected one stays near 0; the
+        // correction must not hide chaos (logistic r = 3.97 with the same noise).
+        let mut r = SplitMix64::new(5);
+        let s = 0.03;
+        let v: Vec<f64> = (0..1000)
+            .map(|j| 0.15 * if j % 2 == 0 { 1.0 } else { -1.0 } + s * r.normal())
+            .collect();
+        let o = ZeroOneOptions::default();
+        let plain = zero_one_test(&v, &o).unwrap().k;
+        let fixed = zero_one_test_noisy(&v, s * s, &o).unwrap().k;
+        let mut x = 0.3;
+        let ch: Vec<f64> = (0..1000)
+            .map(|_| {
+                x = 3.97 * x * (1.0 - x);
+                x + s * r.normal()
+            })
+            .collect();
+        let chaos = zero_one_test_noisy(&ch, s * s, &o).unwrap().k;
+        eprintln!(
+            "noisy P2: plain K {plain:.3}, corrected {fixed:.3}; noisy chaos corrected {chaos:.3}"
+        );
+        assert!(plain > 0.2);
+        assert!(fixed < 0.2);
+        assert!(chaos > 0.9);
     }
 }

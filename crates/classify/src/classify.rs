@@ -1,0 +1,626 @@
+//! Combining the features into a response class.
+
+use serde::{Deserialize, Serialize};
+
+use crate::envelope::{envelope, Envelope};
+use crate::error::{require, validate_signal, ClassifyError};
+use crate::poincare::{detect_period, min_max, PeriodEstimate, Section};
+use crate::spectrum::{spectral_features, SpectralFeatures, Spectrum, SpectrumOptions};
+use crate::zero_one::{zero_one_test_noisy, ZeroOneOptions};
+
+/// The five response classes (serialised in lowercase: `"damped"`, `"lco"`, ...).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ResponseClass {
+    /// Settles to rest on a static equilibrium (anywhere, not necessarily at 0).
+    Damped,
+    /// Symmetric period-1 limit cycle oscillation.
+    Lco,
+    /// Period-n (n ≥ 2), asymmetric period-1, or quasi-periodic oscillation.
+    Periodic,
+    /// Bounded aperiodic motion with chaos indicators.
+    Chaotic,
+    /// Amplitude grows without bound (reported by the caller or detected).
+    Divergent,
+}
+
+/// Thresholds of the classifier. Fractions are relative to the quantity named.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClassifyOptions {
+    /// Fraction of the record, from its start, treated as transient (used when
+    /// `transient_time` is `None`).
+    pub transient_fraction: f64,
+    /// Absolute time from which the record is analysed; overrides `transient_fraction`.
+    pub transient_time: Option<f64>,
+    /// Minimum number of samples after the transient.
+    pub min_samples: usize,
+    /// Extremum hysteresis as a fraction of the steady peak-to-peak range
+    /// (see [`Section::from_samples`]).
+    pub hysteresis: f64,
+    /// Section points closer than this fraction of the steady peak-to-peak range belong to
+    /// the same cluster.
+    pub cluster_tol: f64,
+    /// Fraction of section pairs (v_k, v_{k+n}) that must match for period n (allows a few
+    /// outliers from noise).
+    pub match_fraction: f64,
+    /// Largest period searched.
+    pub max_period: usize,
+    /// Period-1 orbit is symmetric (an LCO) if |max + min| / (max − min) ≤ this.
+    pub symmetry_tol: f64,
+    /// At rest if the steady half peak-to-peak is ≤ this fraction of the transient's.
+    pub rest_tol: f64,
+    /// ... or ≤ this many standard deviations of the estimated sampling noise.
+    pub noise_factor: f64,
+    /// Envelope trend: |ln A change over the window| above this counts as growth/decay.
+    pub growth_log_change: f64,
+    /// ... provided the exponential fit has at least this R².
+    pub growth_r_squared: f64,
+    /// Broadband fraction at or above which the spectrum votes "chaotic".
+    pub broadband_chaos: f64,
+    /// 0–1 test K at or above which the test votes "chaotic".
+    pub zero_one_chaos: f64,
+    /// Largest Lyapunov exponent per cycle of the dominant frequency (λ / f) above which
+    /// it votes "chaotic" (below: regular).
+    pub lyapunov_per_cycle: f64,
+    /// Spectrum settings.
+    pub spectrum: SpectrumOptions,
+    /// 0–1 test settings; `None` disables the test.
+    pub zero_one: Option<ZeroOneOptions>,
+}
+
+impl Default for ClassifyOptions {
+    fn default() -> Self {
+        Self {
+            transient_fraction: 0.5,
+            transient_time: None,
+            min_samples: 32,
+            hysteresis: 0.05,
+            cluster_tol: 0.02,
+            match_fraction: 0.95,
+            max_period: 16,
+            symmetry_tol: 0.05,
+            rest_tol: 1e-3,
+            noise_factor: 6.0,
+            growth_log_change: 0.5,
+            growth_r_squared: 0.8,
+            broadband_chaos: 0.05,
+            zero_one_chaos: 0.5,
+            lyapunov_per_cycle: 0.01,
+            spectrum: SpectrumOptions::default(),
+            zero_one: Some(ZeroOneOptions::default()),
+        }
+    }
+}
+
+fn unit_interval(field: &'static str, v: f64) -> Result<(), ClassifyError> {
+    require(v > 0.0 && v < 1.0, field, || {
+        format!("must be in (0, 1), got {v}")
+    })
+}
+
+impl ClassifyOptions {
+    /// Check every field; returns `self` unchanged when valid.
+    ///
+    /// ```
+    /// use freeplay_classify::ClassifyOptions;
+    /// let o = ClassifyOptions { max_period: 8, ..Default::default() }.validated().unwrap();
+    /// assert_eq!(o.max_period, 8);
+    /// let e = ClassifyOptions { cluster_tol: 2.0, ..Default::default() }.validated().unwrap_err();
+    /// assert_eq!(e.to_string(), "invalid option `cluster_tol`: must be in (0, 1), got 2");
+    /// ```
+    pub fn validated(self) -> Result<Self, ClassifyError> {
+        require(
+            (0.0..1.0).contains(&self.transient_fraction),
+            "transient_fraction",
+            || format!("must be in [0, 1), got {}", self.transient_fraction),
+        )?;
+        if let Some(t) = self.transient_time {
+            require(t.is_finite(), "transient_time", || {
+                format!("must be finite, got {t}")
+            })?;
+        }
+        require(self.min_samples >= 8, "min_samples", || {
+            format!("must be at least 8, got {}", self.min_samples)
+        })?;
+        unit_interval("hysteresis", self.hysteresis)?;
+        unit_interval("cluster_tol", self.cluster_tol)?;
+        require(
+            self.match_fraction > 0.0 && self.match_fraction <= 1.0,
+            "match_fraction",
+            || format!("must be in (0, 1], got {}", self.match_fraction),
+        )?;
+        require(self.max_period >= 1, "max_period", || {
+            format!("must be at least 1, got {}", self.max_period)
+        })?;
+        unit_interval("symmetry_tol", self.symmetry_tol)?;
+        unit_interval("rest_tol", self.rest_tol)?;
+        require(
+            self.noise_factor >= 0.0 && self.noise_factor.is_finite(),
+            "noise_factor",
+            || format!("must be non-negative and finite, got {}", self.noise_factor),
+        )?;
+        require(
+            self.growth_log_change > 0.0 && self.growth_log_change.is_finite(),
+            "growth_log_change",
+            || {
+                format!(
+                    "must be positive and finite, got {}",
+                    self.growth_log_change
+                )
+            },
+        )?;
+        unit_interval("growth_r_squared", self.growth_r_squared)?;
+        unit_interval("broadband_chaos", self.broadband_chaos)?;
+        unit_interval("zero_one_chaos", self.zero_one_chaos)?;
+        require(
+            self.lyapunov_per_cycle > 0.0 && self.lyapunov_per_cycle.is_finite(),
+            "lyapunov_per_cycle",
+            || {
+                format!(
+                    "must be positive and finite, got {}",
+                    self.lyapunov_per_cycle
+                )
+            },
+        )?;
+        let spectrum = self.spectrum.clone().validated()?;
+        let zero_one = self
+            .zero_one
+            .clone()
+            .map(ZeroOneOptions::validated)
+            .transpose()?;
+        Ok(Self {
+            spectrum,
+            zero_one,
+            ..self
+        })
+    }
+}
+
+/// A response to classify: a sampled signal y(t) — a deviation from the symmetric
+/// equilibrium at 0 — plus optional information only the caller has.
+#[derive(Debug, Clone)]
+pub struct ResponseInput<'a> {
+    t: &'a [f64],
+    y: &'a [f64],
+    section: Option<Section>,
+    diverged: bool,
+    lyapunov: Option<f64>,
+}
+
+impl<'a> ResponseInput<'a> {
+    /// Validate the samples: equal lengths, at least 8, finite, strictly increasing `t`
+    /// (steps may be non-uniform).
+    pub fn new(t: &'a [f64], y: &'a [f64]) -> Result<Self, ClassifyError> {
+        validate_signal(t, y, 8)?;
+        Ok(Self {
+            t,
+            y,
+            section: None,
+            diverged: false,
+            lyapunov: None,
+        })
+    }
+
+    /// Use the caller's Poincaré section (e.g. crossings of ẏ = 0 located by the
+    /// integrator) instead of extrema interpolated from the samples.
+    pub fn with_section(mut self, section: Section) -> Self {
+        self.section = Some(section);
+        self
+    }
+
+    /// Record that the integration was stopped because the amplitude exceeded the caller's
+    /// bound.
+    pub fn with_divergent_stop(mut self, diverged: bool) -> Self {
+        self.diverged = diverged;
+        self
+    }
+
+    /// Supply a largest Lyapunov exponent (per time unit of `t`), e.g. from
+    /// [`crate::largest_lyapunov_flow`].
+    pub fn with_lyapunov(mut self, exponent: f64) -> Self {
+        self.lyapunov = Some(exponent);
+        self
+    }
+}
+
+/// The class with the features that decided it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Classification {
+    /// The response class.
+    pub class: ResponseClass,
+    /// Number of distinct section clusters per cycle (1 for an LCO), if one was found.
+    pub period: Option<usize>,
+    /// Aperiodic but regular (two incommensurate frequencies, K ≈ 0 or λ ≈ 0).
+    pub quasi_periodic: bool,
+    /// Half peak-to-peak amplitude after the transient.
+    pub amplitude: f64,
+    /// Largest |y| after the transient.
+    pub max_abs: f64,
+    /// Mean of y after the transient.
+    pub mean: f64,
+    /// |mean max + mean min| / (mean max − mean min) of the section (0 = symmetric about 0).
+    pub asymmetry: f64,
+    /// Dominant spectral frequency, cycles per time unit of `t` (Hz for seconds).
+    pub frequency_hz: f64,
+    /// Largest Lyapunov exponent, if the caller supplied one.
+    pub largest_lyapunov: Option<f64>,
+    /// 0–1 test K (noise-corrected): the smaller of K on the section maxima and K on y
+    /// sampled every quarter of the dominant period, where each has ≥ `min_points` points.
+    pub zero_one_k: Option<f64>,
+    /// Envelope growth rate σ (per time unit; 0 if no envelope could be fitted).
+    pub growth_rate: f64,
+    /// Fraction of the spectral energy outside the strongest lines.
+    pub broadband_fraction: f64,
+    /// Number of section maxima after the transient.
+    pub section_maxima: usize,
+    /// Heuristic confidence in [0, 1] (margin of the deciding test, agreement of votes).
+    pub confidence: f64,
+    /// Human-readable account of the decision.
+    pub reason: String,
+}
+
+/// Noise standard deviation estimated from second differences (robust: median absolute
+/// value / 0.6745 / √6). Smooth signal content adds ≈ 0.43·A·(ωh)², so signals need
+/// ≳ 10 samples per period for the rest criterion not to misfire.
+fn noise_sigma(y: &[f64]) -> f64 {
+    let mut d: Vec<f64> = y
+        .windows(3)
+        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
+        .collect();
+    if d.is_empty() {
+        return 0.0;
+    }
+    let mid = d.len() / 2;
+    let (_, m, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
+    *m / 0.6745 / 6f64.sqrt()
+}
+
+/// y sampled (linear interpolation) every quarter of the dominant period: a time-sampled
+/// observable for the 0–1 test that, unlike the ẏ = 0 section, does not depend on which
+/// small extrema the hysteresis keeps.
+fn strobe_sequence(ts: &[f64], ys: &[f64], f: f64) -> Vec<f64> {
+    if f <= 0.0 || !f.is_finite() {
+        return Vec::new();
+    }
+    let tau = 0.25 / f;
+    let mut out = Vec::new();
+    let mut j = 0;
+    let mut tk = ts[0];
+    while tk <= ts[ts.len() - 1] {
+        while j + 2 < ts.len() && ts[j + 1] < tk {
+            j += 1;
+        }
+        let w = ((tk - ts[j]) / (ts[j + 1] - ts[j])).clamp(0.0, 1.0);
+        out.push(ys[j] + w * (ys[j + 1] - ys[j]));
+        tk += tau;
+    }
+    out
+}
+
+fn mean_of(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+/// Classify a response.
+///
+/// Decision order: caller's divergent stop → at rest (amplitude vs transient amplitude and
+/// noise floor) → envelope growth (divergent) or decay (damped) → period from the section
+/// (LCO if period 1 and symmetric, else periodic) → aperiodic: weighted vote of the
+/// spectrum's broadband fraction (weight 1), the 0–1 test (1) and the Lyapunov exponent
+/// (2, if supplied): chaotic if the chaos votes outweigh the regular ones, otherwise
+/// quasi-periodic (class periodic, `period: None`).
+///
+/// ```
+/// use freeplay_classify::{classify, ClassifyOptions, ResponseClass, ResponseInput};
+/// let t: Vec<f64> = (0..20_000).map(|i| i as f64 * 0.01).collect();
+/// let y: Vec<f64> = t.iter().map(|t| 0.8 * t.sin()).collect();
+/// let c = classify(&ResponseInput::new(&t, &y)?, &ClassifyOptions::default())?;
+/// assert_eq!(c.class, ResponseClass::Lco);
+/// assert_eq!(c.period, Some(1));
+/// assert!((c.amplitude - 0.8).abs() < 1e-3);
+/// assert_eq!(serde_json::to_value(c.class)?, "lco");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn classify(
+    input: &ResponseInput<'_>,
+    opts: &ClassifyOptions,
+) -> Result<Classification, ClassifyError> {
+    let opts = opts.clone().validated()?;
+    let (t, y) = (input.t, input.y);
+    let n = t.len();
+    let t_split = opts
+        .transient_time
+        .unwrap_or(t[0] + opts.transient_fraction * (t[n - 1] - t[0]));
+    let i0 = t.partition_point(|&ti| ti < t_split);
+    let (ts, ys) = (&t[i0..], &y[i0..]);
+    if ys.len() < opts.min_samples {
+        return Err(ClassifyError::TooFewSamples {
+            field: "y (after the transient)",
+            got: ys.len(),
+            need: opts.min_samples,
+        });
+    }
+    let (lo, hi) = min_max(ys);
+    let amplitude = 0.5 * (hi - lo);
+    let max_abs = lo.abs().max(hi.abs());
+    let mean = mean_of(ys);
+    let mut out = Classification {
+        class: ResponseClass::Damped,
+        period: None,
+        quasi_periodic: false,
+        amplitude,
+        max_abs,
+        mean,
+        asymmetry: 0.0,
+        frequency_hz: 0.0,
+        largest_lyapunov: input.lyapunov,
+        zero_one_k: None,
+        growth_rate: 0.0,
+        broadband_fraction: 0.0,
+        section_maxima: 0,
+        confidence: 1.0,
+        reason: String::new(),
+    };
+    if input.diverged {
+        out.class = ResponseClass::Divergent;
+        out.reason = "the caller reported a divergent stop (amplitude past its bound)".into();
+        return Ok(out);
+    }
+
+    // Features.
+    let section = match &input.section {
+        Some(s) => s.after(t_split),
+        None => Section::from_samples(ts, ys, opts.hysteresis)?,
+    };
+    out.section_maxima = section.maxima.len();
+    let spec = spectral_features(&Spectrum::new(ts, ys)?, &opts.spectrum)?;
+    out.frequency_hz = spec.dominant_frequency;
+    out.broadband_fraction = spec.broadband_fraction;
+    let env = envelope(&section);
+    out.growth_rate = env.as_ref().map_or(0.0, |e| e.growth_rate);
+    let sigma = noise_sigma(ys);
+    let mut k_note = String::new();
+    if let Some(zo) = &opts.zero_one {
+        let maxima = section.max_values();
+        let k_sec = if maxima.len() >= zo.min_points {
+            Some(zero_one_test_noisy(&maxima, section.noise_var, zo)?.k)
+        } else {
+            None
+        };
+        let strobe = strobe_sequence(ts, ys, spec.dominant_frequency);
+        let k_strobe = if strobe.len() >= zo.min_points {
+            Some(zero_one_test_noisy(&strobe, sigma * sigma, zo)?.k)
+        } else {
+            None
+        };
+        out.zero_one_k = match (k_sec, k_strobe) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        k_note = format!(
+            "0-1 K on section maxima {}, on y sampled every quarter period {}",
+            k_sec.map_or("n/a".into(), |k| format!("{k:.2}")),
+            k_strobe.map_or("n/a".into(), |k| format!("{k:.2}"))
+        );
+    }
+
+    // 1. At rest.
+    let a0 = if i0 >= 2 {
+        let (l, h) = min_max(&y[..i0]);
+        (0.5 * (h - l)).max(amplitude)
+    } else {
+        amplitude
+    };
+    let rest = (opts.rest_tol * a0).max(opts.noise_factor * sigma);
+    if amplitude <= rest {
+        out.class = ResponseClass::Damped;
+        out.confidence = if rest > 0.0 {
+            1.0 - 0.5 * amplitude / rest
+        } else {
+            1.0
+        };
+        out.reason = format!(
+            "at rest: steady half peak-to-peak {amplitude:.3e} <= max({} x initial {a0:.3e}, {} x noise {sigma:.2e}); settles near {mean:.4}",
+            opts.rest_tol, opts.noise_factor
+        );
+        return Ok(out);
+    }
+
+    // 2. Envelope trend.
+    match &env {
+        Some(e)
+            if e.r_squared >= opts.growth_r_squared
+                && e.log_change.abs() > opts.growth_log_change =>
+        {
+            return Ok(trend(out, e, &opts));
+        }
+        None => return Ok(non_oscillatory(out, ts, ys, &opts)),
+        _ => {}
+    }
+
+    // 3. Period from the section.
+    let tol = opts.cluster_tol * (hi - lo);
+    let pe = detect_period(&section, tol, opts.max_period, opts.match_fraction);
+    if let Some(p) = pe.period {
+        return Ok(periodic(out, &section, &pe, p, &opts));
+    }
+
+    // 4. Aperiodic: chaos or quasi-periodicity.
+    Ok(aperiodic(out, &spec, &pe, &opts, &k_note))
+}
+
+fn trend(mut out: Classification, e: &Envelope, opts: &ClassifyOptions) -> Classification {
+    let growing = e.log_change > 0.0;
+    out.class = if growing {
+        ResponseClass::Divergent
+    } else {
+        ResponseClass::Damped
+    };
+    out.confidence =
+        (e.r_squared * (e.log_change.abs() / (2.0 * opts.growth_log_change)).min(1.0)).max(0.5);
+    out.reason = format!(
+        "envelope {}: ln A changes by {:+.2} over the window (rate {:+.3e} per time unit, R^2 {:.3}, {} half cycles)",
+        if growing { "grows exponentially" } else { "decays" },
+        e.log_change,
+        e.growth_rate,
+        e.r_squared,
+        e.points
+    );
+    out
+}
+
+fn non_oscillatory(
+    mut out: Classification,
+    ts: &[f64],
+    ys: &[f64],
+    opts: &ClassifyOptions,
+) -> Classification {
+    // Fewer than 4 half cycles: compare the spread of the first and last thirds.
+    let k = ys.len() / 3;
+    let dev = |s: &[f64]| s.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let (l1, h1) = min_max(&ys[..k]);
+    let (l2, h2) = min_max(&ys[ys.len() - k..]);
+    let (r1, r2) = (h1 - l1, h2 - l2);
+    let growth = opts.growth_log_change.exp();
+    if dev(&ys[ys.len() - k..]) > growth * dev(&ys[..k]) && r2 >= r1 {
+        out.class = ResponseClass::Divergent;
+        out.confidence = 0.6;
+        out.reason = format!(
+            "no oscillation; |y| grows from {:.3e} to {:.3e} over t in [{:.4}, {:.4}]",
+            dev(&ys[..k]),
+            dev(&ys[ys.len() - k..]),
+            ts[0],
+            ts[ts.len() - 1]
+        );
+    } else {
+        out.class = ResponseClass::Damped;
+        out.confidence = if r2 < r1 { 0.7 } else { 0.3 };
+        out.reason = format!(
+            "fewer than 4 half cycles after the transient; spread {r1:.3e} -> {r2:.3e}, treated as creeping to rest near {:.4}",
+            out.mean
+        );
+    }
+    out
+}
+
+fn periodic(
+    mut out: Classification,
+    section: &Section,
+    pe: &PeriodEstimate,
+    p: usize,
+    opts: &ClassifyOptions,
+) -> Classification {
+    let mx = mean_of(&section.max_values());
+    let mn = mean_of(&section.min_values());
+    out.period = Some(p);
+    out.asymmetry = ((mx + mn) / (mx - mn)).abs();
+    let matched = format!(
+        "{:.0}% of section pairs repeat after {p} within {} of peak-to-peak",
+        100.0 * pe.match_fraction,
+        opts.cluster_tol
+    );
+    if p == 1 && out.asymmetry <= opts.symmetry_tol {
+        out.class = ResponseClass::Lco;
+        out.confidence = pe.match_fraction * (1.0 - 0.5 * out.asymmetry / opts.symmetry_tol);
+        out.reason = format!(
+            "symmetric period-1 oscillation: {matched}; |max+min|/(max-min) = {:.3} <= {}",
+            out.asymmetry, opts.symmetry_tol
+        );
+    } else if p == 1 {
+        out.class = ResponseClass::Periodic;
+        out.confidence = pe.match_fraction
+            * (0.5 + 0.5 * ((out.asymmetry - opts.symmetry_tol) / opts.symmetry_tol).min(1.0));
+        out.reason = format!(
+            "asymmetric period-1 oscillation: {matched}; |max+min|/(max-min) = {:.3} > {}",
+            out.asymmetry, opts.symmetry_tol
+        );
+    } else {
+        out.class = ResponseClass::Periodic;
+        out.confidence = pe.match_fraction;
+        out.reason = format!("period-{p} oscillation: {matched}");
+    }
+    out
+}
+
+fn aperiodic(
+    mut out: Classification,
+    spec: &SpectralFeatures,
+    pe: &PeriodEstimate,
+    opts: &ClassifyOptions,
+    k_note: &str,
+) -> Classification {
+    let (mut chaos, mut regular) = (0.0, 0.0);
+    let mut evidence = Vec::new();
+    let bb = spec.broadband_fraction >= opts.broadband_chaos;
+    if bb {
+        chaos += 1.0;
+    } else {
+        regular += 1.0;
+    }
+    evidence.push(format!(
+        "broadband {:.2} {} {}",
+        spec.broadband_fraction,
+        if bb { ">=" } else { "<" },
+        opts.broadband_chaos
+    ));
+    if let Some(k) = out.zero_one_k {
+        let c = k >= opts.zero_one_chaos;
+        if c {
+            chaos += 1.0;
+        } else {
+            regular += 1.0;
+        }
+        evidence.push(format!(
+            "0-1 K {k:.2} {} {} ({k_note})",
+            if c { ">=" } else { "<" },
+            opts.zero_one_chaos
+        ));
+    }
+    if let Some(l) = out.largest_lyapunov {
+        let f = out.frequency_hz;
+        let per_cycle = if f > 0.0 { l / f } else { l };
+        let c = per_cycle > opts.lyapunov_per_cycle;
+        if c {
+            chaos += 2.0;
+        } else {
+            regular += 2.0;
+        }
+        evidence.push(format!(
+            "lambda {l:.3e} ({per_cycle:.3} per cycle) {} {}",
+            if c { ">" } else { "<=" },
+            opts.lyapunov_per_cycle
+        ));
+    }
+    if !spec.incommensurate.is_empty() {
+        let f0 = spec.dominant_frequency;
+        evidence.push(format!(
+            "incommensurate lines f/f0 = {}",
+            spec.incommensurate
+                .iter()
+                .map(|p| format!("{:.4}", p.frequency / f0))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    let total = chaos + regular;
+    let head = format!(
+        "no period <= {} ({:.0}% of section pairs repeat after 1)",
+        opts.max_period,
+        100.0 * pe.match_fraction
+    );
+    if chaos > regular {
+        out.class = ResponseClass::Chaotic;
+        out.confidence = chaos / total;
+        out.reason = format!("chaotic: {head}; {}", evidence.join("; "));
+    } else {
+        out.class = ResponseClass::Periodic;
+        out.quasi_periodic = true;
+        out.confidence = regular / total;
+        out.reason = format!("quasi-periodic: {head}; {}", evidence.join("; "));
+    }
+    out
+}
+
+#[cfg(test)]
+#[path = "classify_tests.rs"]
+mod tests;

@@ -1,0 +1,438 @@
+//! Tests of the classifier on signals whose answer is known.
+
+use super::*;
+use crate::lyapunov::{largest_lyapunov_flow, FlowLyapunovOptions};
+use crate::poincare::SectionPoint;
+use crate::testutil::{
+    add_noise, integrate, uniform_grid, Duffing, Field, Linear, Lorenz, Rk4Flow, VanDerPol,
+};
+use ResponseClass::*;
+
+/// Sampling variants used for robustness: (label, samples per base step, noise on?).
+/// Rates 2× and 0.5× of the base sampling; noise is seeded Gaussian with σ = 1% of the
+/// record's half peak-to-peak amplitude.
+const VARIANTS: [(&str, f64, bool); 6] = [
+    ("base", 1.0, false),
+    ("2x", 2.0, false),
+    ("0.5x", 0.5, false),
+    ("base+noise", 1.0, true),
+    ("2x+noise", 2.0, true),
+    ("0.5x+noise", 0.5, true),
+];
+
+/// Integrate with step h_base/2 and record every 1, 2 or 4 steps (rate 2, 1, 0.5), so all
+/// rates see the same trajectory.
+fn ode_signal<F: Field>(
+    sys: &F,
+    x0: &[f64],
+    h_base: f64,
+    t_end: f64,
+    rate: f64,
+    comp: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let h = 0.5 * h_base;
+    let every = (2.0 / rate).round() as usize;
+    let steps = (t_end / h).round() as usize;
+    let (t, y, _) = integrate(sys, x0, h, steps, every, comp);
+    (t, y)
+}
+
+fn analytic(f: impl Fn(f64) -> f64, h_base: f64, t_end: f64, rate: f64) -> (Vec<f64>, Vec<f64>) {
+    let t = uniform_grid(0.0, t_end, h_base / rate);
+    let y = t.iter().map(|&t| f(t)).collect();
+    (t, y)
+}
+
+fn with_noise(mut y: Vec<f64>, on: bool, seed: u64) -> Vec<f64> {
+    if on {
+        let (lo, hi) = min_max(&y);
+        add_noise(&mut y, 0.01 * 0.5 * (hi - lo), seed);
+    }
+    y
+}
+
+fn run(t: &[f64], y: &[f64], opts: &ClassifyOptions) -> Classification {
+    classify(&ResponseInput::new(t, y).unwrap(), opts).unwrap()
+}
+
+/// Classify every variant of a signal and check the class (and the period if given).
+fn check_variants(
+    name: &str,
+    gen: impl Fn(f64) -> (Vec<f64>, Vec<f64>),
+    class: ResponseClass,
+    period: Option<Option<usize>>,
+) -> Vec<Classification> {
+    let mut out = Vec::new();
+    for (i, (label, rate, noisy)) in VARIANTS.iter().enumerate() {
+        let (t, y) = gen(*rate);
+        let y = with_noise(y, *noisy, 1000 + i as u64);
+        let c = run(&t, &y, &ClassifyOptions::default());
+        eprintln!(
+            "{name} [{label}]: {:?} period {:?} amp {:.4} f {:.4} K {:?} bb {:.3} growth {:.2e} conf {:.2} | {}",
+            c.class, c.period, c.amplitude, c.frequency_hz, c.zero_one_k, c.broadband_fraction, c.growth_rate, c.confidence, c.reason
+        );
+        assert_eq!(c.class, class, "{name} [{label}]: {c:?}");
+        if let Some(p) = period {
+            assert_eq!(c.period, p, "{name} [{label}]: {c:?}");
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The class must not change when the transient is 30%, 50% or 70% of the record.
+fn check_transient_window(name: &str, t: &[f64], y: &[f64], class: ResponseClass) {
+    for f in [0.3, 0.5, 0.7] {
+        let o = ClassifyOptions {
+            transient_fraction: f,
+            ..Default::default()
+        };
+        let c = run(t, y, &o);
+        assert_eq!(c.class, class, "{name} transient {f}: {c:?}");
+    }
+}
+
+fn lorenz(rate: f64) -> (Vec<f64>, Vec<f64>) {
+    // x(t) for t ∈ [0, 500] from (1, 1, 1), base sampling 0.01.
+    ode_signal(&Lorenz, &[1.0, 1.0, 1.0], 0.01, 500.0, rate, 0)
+}
+
+#[test]
+fn lorenz_is_chaotic() {
+    let cs = check_variants("lorenz", lorenz, Chaotic, Some(None));
+    assert!(cs.iter().all(|c| c.zero_one_k.unwrap() > 0.8));
+    let (t, y) = lorenz(1.0);
+    check_transient_window("lorenz", &t, &y, Chaotic);
+}
+
+#[test]
+fn lorenz_with_benettin_exponent() {
+    // λ over T = 5000 (5·10⁵ RK4 steps of 0.01) after a transient of 100.
+    let opts = FlowLyapunovOptions {
+        duration: 5000.0,
+        ..Default::default()
+    };
+    let est = largest_lyapunov_flow(&mut Rk4Flow(Lorenz), &[1.0, 1.0, 1.0], &opts).unwrap();
+    assert!((est.exponent - 0.906).abs() < 0.02, "{est:?}");
+    let (t, y) = lorenz(1.0);
+    let c = classify(
+        &ResponseInput::new(&t, &y)
+            .unwrap()
+            .with_lyapunov(est.exponent),
+        &ClassifyOptions::default(),
+    )
+    .unwrap();
+    eprintln!("lorenz+lambda: {c:?}");
+    assert_eq!(c.class, Chaotic);
+    assert_eq!(c.largest_lyapunov, Some(est.exponent));
+    assert!(c.confidence > 0.99, "all votes agree: {c:?}");
+}
+
+fn vdp(rate: f64) -> (Vec<f64>, Vec<f64>) {
+    // μ = 2, from (0.1, 0): grows onto the limit cycle (amplitude ≈ 2.02, period 7.63).
+    ode_signal(&VanDerPol(2.0), &[0.1, 0.0], 0.02, 300.0, rate, 0)
+}
+
+#[test]
+fn van_der_pol_is_lco() {
+    let cs = check_variants("vdp", vdp, Lco, Some(Some(1)));
+    for c in &cs {
+        // Known amplitude 2.0199 and period T = 7.6303 (μ = 2); 1% noise shifts the
+        // sample extremes by a few σ = 0.02, hence the 0.1 tolerance.
+        assert!((c.amplitude - 2.02).abs() < 0.1, "{c:?}");
+        assert!((c.frequency_hz - 1.0 / 7.6303).abs() < 0.003, "{c:?}");
+    }
+    let (t, y) = vdp(1.0);
+    check_transient_window("vdp", &t, &y, Lco);
+}
+
+fn damped(rate: f64) -> (Vec<f64>, Vec<f64>) {
+    let sys = Linear {
+        zeta: 0.05,
+        omega: 1.0,
+        x_eq: 0.0,
+    };
+    ode_signal(&sys, &[1.0, 0.0], 0.05, 200.0, rate, 0)
+}
+
+#[test]
+fn damped_linear_oscillator_is_damped() {
+    let cs = check_variants("damped", damped, Damped, None);
+    // ζω = 0.05: where the decision came from the envelope the fitted rate is −0.05.
+    for c in cs.iter().filter(|c| c.reason.starts_with("envelope")) {
+        assert!((c.growth_rate + 0.05).abs() < 0.005, "{c:?}");
+    }
+    let (t, y) = damped(1.0);
+    check_transient_window("damped", &t, &y, Damped);
+}
+
+fn offset(rate: f64) -> (Vec<f64>, Vec<f64>) {
+    let sys = Linear {
+        zeta: 0.05,
+        omega: 1.0,
+        x_eq: 0.3,
+    };
+    ode_signal(&sys, &[0.0, 0.0], 0.05, 200.0, rate, 0)
+}
+
+#[test]
+fn offset_equilibrium_is_damped() {
+    let cs = check_variants("offset", offset, Damped, None);
+    for c in &cs {
+        // Settles at 0.3; residual oscillation e^{-5}·0.3 = 0.002 plus noise σ = 0.0015.
+        assert!((c.mean - 0.3).abs() < 0.003, "{c:?}");
+    }
+    let (t, y) = offset(1.0);
+    check_transient_window("offset", &t, &y, Damped);
+}
+
+fn growing(rate: f64) -> (Vec<f64>, Vec<f64>) {
+    let sys = Linear {
+        zeta: -0.02,
+        omega: 1.0,
+        x_eq: 0.0,
+    };
+    ode_signal(&sys, &[0.01, 0.0], 0.05, 200.0, rate, 0)
+}
+
+#[test]
+fn negative_damping_is_divergent() {
+    let cs = check_variants("growing", growing, Divergent, None);
+    for c in &cs {
+        // Growth rate −ζω = +0.02 per time unit.
+        assert!((c.growth_rate - 0.02).abs() < 0.002, "{c:?}");
+    }
+    let (t, y) = growing(1.0);
+    check_transient_window("growing", &t, &y, Divergent);
+}
+
+#[test]
+fn divergent_stop_flag_wins() {
+    let (t, y) = vdp(1.0);
+    let c = classify(
+        &ResponseInput::new(&t, &y)
+            .unwrap()
+            .with_divergent_stop(true),
+        &ClassifyOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(c.class, Divergent);
+    assert!(c.reason.contains("divergent stop"));
+}
+
+/// Forced Duffing with δ = 0.3, α = −1, β = 1, ω = 1.2 (the double-well example of
+/// Guckenheimer & Holmes; the period-doubling cascade γ = 0.20 P1, 0.28 P2, 0.29 P4,
+/// 0.50 chaotic). From (1, 0) the stroboscopic map x(2πk/ω), k = 780..800, gives
+/// γ = 0.28: 0.2457, 0.5863 repeating (period 2); γ = 0.29: 0.6813, 0.2361, 0.5669,
+/// 0.1866 repeating (period 4) — checked in `duffing_stroboscopic_periods`.
+fn duffing(gamma: f64) -> Duffing {
+    Duffing {
+        delta: 0.3,
+        alpha: -1.0,
+        beta: 1.0,
+        gamma,
+        omega: 1.2,
+    }
+}
+
+fn strobe(gamma: f64, periods: usize) -> Vec<f64> {
+    let steps = 200;
+    let h = std::f64::consts::TAU / 1.2 / steps as f64;
+    let (_, y, _) = integrate(&duffing(gamma), &[1.0, 0.0], h, periods * steps, steps, 0);
+    y
+}
+
+#[test]
+fn duffing_stroboscopic_periods() {
+    let p = |v: &[f64], n: usize| v.windows(n + 1).all(|w| (w[0] - w[n]).abs() < 1e-6);
+    let s2 = strobe(0.28, 800);
+    let s4 = strobe(0.29, 800);
+    let tail2 = &s2[700..];
+    let tail4 = &s4[700..];
+    assert!(p(tail2, 2) && !p(tail2, 1));
+    assert!(p(tail4, 4) && !p(tail4, 2));
+    assert!((tail2[0] - tail2[1]).abs() > 0.3);
+}
+
+fn duffing_signal(gamma: f64, rate: f64) -> (Vec<f64>, Vec<f64>) {
+    // 600 forcing periods (t ≈ 3142), base sampling 100 per forcing period; the
+    // default transient (half the record) is 300 periods, past the ~100 the stroboscopic
+    // map needs to settle to 1e-6.
+    let tf = std::f64::consts::TAU / 1.2;
+    ode_signal(
+        &duffing(gamma),
+        &[1.0, 0.0],
+        tf / 100.0,
+        600.0 * tf,
+        rate,
+        0,
+    )
+}
+
+#[test]
+fn duffing_period_two() {
+    check_variants(
+        "duffing P2",
+        |r| duffing_signal(0.28, r),
+        Periodic,
+        Some(Some(2)),
+    );
+    let (t, y) = duffing_signal(0.28, 1.0);
+    check_transient_window("duffing P2", &t, &y, Periodic);
+}
+
+#[test]
+fn duffing_period_four() {
+    check_variants(
+        "duffing P4",
+        |r| duffing_signal(0.29, r),
+        Periodic,
+        Some(Some(4)),
+    );
+    let (t, y) = duffing_signal(0.29, 1.0);
+    check_transient_window("duffing P4", &t, &y, Periodic);
+}
+
+#[test]
+fn duffing_chaotic() {
+    let cs = check_variants(
+        "duffing chaos",
+        |r| duffing_signal(0.5, r),
+        Chaotic,
+        Some(None),
+    );
+    // Broadband fraction ≈ 0.08 only (the forcing line dominates) but above 0.05; K ≈ 0.94.
+    assert!(cs
+        .iter()
+        .all(|c| c.zero_one_k.unwrap() > 0.8 && c.broadband_fraction > 0.05));
+}
+
+fn asymmetric(rate: f64) -> (Vec<f64>, Vec<f64>) {
+    analytic(|t| 0.2 + t.sin() + 0.3 * (2.0 * t).sin(), 0.05, 400.0, rate)
+}
+
+#[test]
+fn asymmetric_period_one_is_periodic() {
+    let cs = check_variants("asymmetric", asymmetric, Periodic, Some(Some(1)));
+    assert!(cs.iter().all(|c| c.asymmetry > 0.1 && !c.quasi_periodic));
+    let (t, y) = asymmetric(1.0);
+    check_transient_window("asymmetric", &t, &y, Periodic);
+}
+
+fn two_tone(rate: f64) -> (Vec<f64>, Vec<f64>) {
+    analytic(
+        |t| t.sin() + 0.7 * (2f64.sqrt() * t).sin(),
+        0.05,
+        4000.0,
+        rate,
+    )
+}
+
+#[test]
+fn two_tone_is_quasi_periodic() {
+    let cs = check_variants("two-tone", two_tone, Periodic, Some(None));
+    // K is the smaller of the section-maxima and quarter-period-sampled tests; the section
+    // maxima alone read ≈ 0.95-0.99 under noise (noise decides which of the shallow extrema
+    // pass the hysteresis), the sampled sequence stays ≈ 0.
+    assert!(cs
+        .iter()
+        .all(|c| c.quasi_periodic && c.zero_one_k.unwrap() < 0.2 && c.confidence > 0.99));
+    let (t, y) = two_tone(1.0);
+    check_transient_window("two-tone", &t, &y, Periodic);
+}
+
+#[test]
+fn caller_supplied_section_is_used() {
+    // A sine whose exact crossings are given; the samples are coarse (8 per period) so the
+    // classifier must rely on the supplied section for the period.
+    let (t, y) = analytic(|t| 1.5 * t.sin(), std::f64::consts::TAU / 8.0, 400.0, 1.0);
+    let half = std::f64::consts::PI;
+    let maxima = (0..64)
+        .map(|k| SectionPoint {
+            t: half / 2.0 + 2.0 * half * k as f64,
+            y: 1.5,
+        })
+        .collect();
+    let minima = (0..64)
+        .map(|k| SectionPoint {
+            t: 1.5 * half + 2.0 * half * k as f64,
+            y: -1.5,
+        })
+        .collect();
+    let s = Section::from_crossings(maxima, minima).unwrap();
+    let c = classify(
+        &ResponseInput::new(&t, &y).unwrap().with_section(s),
+        &ClassifyOptions {
+            noise_factor: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(c.class, Lco, "{c:?}");
+    assert_eq!(c.section_maxima, 32);
+}
+
+#[test]
+fn serde_names_and_round_trip() {
+    let names: Vec<String> = [Damped, Lco, Periodic, Chaotic, Divergent]
+        .iter()
+        .map(|c| serde_json::to_string(c).unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "\"damped\"",
+            "\"lco\"",
+            "\"periodic\"",
+            "\"chaotic\"",
+            "\"divergent\""
+        ]
+    );
+    let (t, y) = asymmetric(1.0);
+    let c = run(&t, &y, &ClassifyOptions::default());
+    let json = serde_json::to_string(&c).unwrap();
+    let back: Classification = serde_json::from_str(&json).unwrap();
+    // serde_json's float parsing may differ in the last ulp: compare the re-serialised
+    // text's class and reason, and the numbers to 1e-12.
+    assert_eq!(
+        (back.class, back.period, &back.reason),
+        (c.class, c.period, &c.reason)
+    );
+    assert!((back.amplitude - c.amplitude).abs() < 1e-12 && (back.mean - c.mean).abs() < 1e-12);
+    assert!(json.contains("\"class\":\"periodic\""));
+}
+
+#[test]
+fn bad_options_and_input_are_reported() {
+    let e = ClassifyOptions {
+        transient_fraction: 1.0,
+        ..Default::default()
+    }
+    .validated()
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "invalid option `transient_fraction`: must be in [0, 1), got 1"
+    );
+    let e = ClassifyOptions {
+        max_period: 0,
+        ..Default::default()
+    }
+    .validated()
+    .unwrap_err();
+    assert!(e.to_string().contains("`max_period`"));
+    let t = uniform_grid(0.0, 1.0, 0.01);
+    let y = vec![0.0; t.len()];
+    let o = ClassifyOptions {
+        transient_time: Some(0.9),
+        ..Default::default()
+    };
+    let e = classify(&ResponseInput::new(&t, &y).unwrap(), &o).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "too few samples in `y (after the transient)`: got 11, need at least 32"
+    );
+    assert!(ResponseInput::new(&t, &y[1..]).is_err());
+    // A constant signal is at rest.
+    assert_eq!(run(&t, &y, &ClassifyOptions::default()).class, Damped);
+}
