@@ -366,4 +366,49 @@ mod tests {
             );
         }
     }
+
+    #[test]
+    fn polynomial_line_integral_matches_quadrature_off_strip() {
+        // Off the sending strip the integrand P1/(ȳ−η)² is smooth, so a 4000-point midpoint
+        // rule (~1e-7) is a reference for the fitted-polynomial integral. The quartic must
+        // match to 1e-4 relative (fit error of a smooth numerator over one box, ωe/U = 0.5);
+        // the parabola to 1e-2.
+        let ctx = |kernel| Ctx {
+            mach: 0.5,
+            beta: (0.75f64).sqrt(),
+            omega_over_u: 1.0,
+            kernel,
+            integral: IntegralApproximation::Desmarais,
+            incremental: true,
+        };
+        let e = 0.5;
+        for &(px, py) in &[(0.75, 1.5), (2.0, 3.0), (-1.0, 1.2), (0.3, 6.0)] {
+            let yb: f64 = py / e;
+            let n = 4000;
+            let mut reference = Complex64::new(0.0, 0.0);
+            for i in 0..n {
+                let xi = -1.0 + (i as f64 + 0.5) * 2.0 / n as f64;
+                let r = e * (yb - xi).abs();
+                let p = crate::kernel::incremental_numerator(
+                    px,
+                    r,
+                    1.0,
+                    0.5,
+                    IntegralApproximation::Desmarais,
+                );
+                reference += p / (r * r) * (2.0 * e / n as f64);
+            }
+            for (kernel, tol) in [
+                (KernelApproximation::Quartic, 1e-4),
+                (KernelApproximation::Parabolic, 1e-2),
+            ] {
+                let v = increment_integral(px, py, 0.0, 0.0, e, &ctx(kernel));
+                let err = (v - reference).norm() / reference.norm();
+                assert!(
+                    err < tol,
+                    "{kernel:?} at ({px}, {py}): {v} vs {reference}, rel {err:.2e}"
+                );
+            }
+        }
+    }
 }
