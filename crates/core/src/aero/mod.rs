@@ -7,9 +7,9 @@
 //! `[−L, M]` (the downward force and the nose-up moment about the EA), so a modal basis `φ`
 //! gives `Q̄ = φᵀ Q φ`.
 
-// pub mod rfa;
+pub mod rfa;
 pub mod section;
 pub mod theodorsen;
 
-// pub use rfa::{RationalApproximation, RfaOptions};
+pub use rfa::{RationalApproximation, RfaOptions};
 pub use section::SectionCoefficients;

@@ -1,0 +1,476 @@
+//! Roger's rational-function approximation of `Q(k)` (seed eq. 10) with lag roots
+//! optimized by a Nelder–Mead simplex (seed ref. 20).
+//!
+//! `Q(ik) ≈ A₁ + A₂(ik) + A₃(ik)² + Σ_m A_{m+3}·ik/(ik + β_m)`, real matrices `A`, lag
+//! roots `β_m > 0` in the same reduced-frequency units as `k = ωb/U`.
+//!
+//! Fit: `A₁ = Q(0)` exactly (every other term vanishes at `k = 0`); `A₂, A₃, A_{m+3}` by
+//! linear least squares per element over the `k > 0` grid, real and imaginary parts
+//! stacked (one design matrix for all elements). Lags: Nelder–Mead on `ln β` minimizing the
+//! sum over elements of the squared relative residual; initial lags log-spaced from
+//! `0.1·k_max` to `k_max`, initial simplex steps of `ln 2` on each coordinate, stopped when
+//! the spread of the simplex values is below `1e-10·(1 + f_best)` or the simplex diameter
+//! in `ln β` below `1e-7`, or after `max_iterations`.
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+use thiserror::Error;
+
+/// Errors of the rational-function fit.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum RfaError {
+    /// The data set does not allow a fit.
+    #[error("RFA data: {problem}")]
+    Data {
+        /// What is wrong.
+        problem: String,
+    },
+    /// An option is out of range.
+    #[error("RFA option {field} {problem}")]
+    Option {
+        /// The option.
+        field: &'static str,
+        /// What is wrong.
+        problem: String,
+    },
+}
+
+/// Options of [`RationalApproximation::fit`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RfaOptions {
+    /// Number of lag roots `M` (seed: 4).
+    pub lag_roots: usize,
+    /// Optimize the lags by Nelder–Mead (otherwise use `initial_lags` or the default
+    /// log-spaced ones as given).
+    pub optimize: bool,
+    /// Initial lags; `None` = log-spaced from `0.1·k_max` to `k_max`.
+    pub initial_lags: Option<Vec<f64>>,
+    /// Iteration limit of the simplex search.
+    pub max_iterations: usize,
+}
+
+impl Default for RfaOptions {
+    fn default() -> Self {
+        RfaOptions {
+            lag_roots: 4,
+            optimize: true,
+            initial_lags: None,
+            max_iterations: 2000,
+        }
+    }
+}
+
+/// The default reduced-frequency grid of the fit: `k = 0` to 1.5, dense at small k, which
+/// spans the flutter range of the seed's models (k ≈ 0.2–0.5) and of the textbook section.
+pub fn default_reduced_frequencies() -> Vec<f64> {
+    vec![
+        0.0, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.2, 1.5,
+    ]
+}
+
+/// A fitted Roger approximation.
+#[derive(Debug, Clone)]
+pub struct RationalApproximation {
+    /// Lag roots `β_m`.
+    pub lag_roots: Vec<f64>,
+    /// `[A₁, A₂, A₃, A₄, …]`, each `n × n`.
+    pub coefficients: Vec<DMatrix<f64>>,
+    /// Relative fit error per element: `‖Q̃_ij − Q_ij‖ / max(‖Q_ij‖, 1e-3·max_ij ‖Q_ij‖)`
+    /// over the grid (2-norm over k).
+    pub element_errors: DMatrix<f64>,
+    /// The largest element error.
+    pub max_relative_error: f64,
+    /// The same with the initial lags, before optimization.
+    pub initial_max_relative_error: f64,
+    /// Simplex iterations used (0 without optimization).
+    pub iterations: usize,
+}
+
+struct FitData<'a> {
+    ks: Vec<f64>,
+    q0: &'a DMatrix<Complex64>,
+    samples: Vec<&'a DMatrix<Complex64>>,
+    /// Per element normalization `1 / max(‖Q_ij‖, floor)`.
+    weights: DMatrix<f64>,
+}
+
+impl<'a> FitData<'a> {
+    fn new(data: &'a [(f64, DMatrix<Complex64>)]) -> Result<Self, RfaError> {
+        let Some((k0, q0)) = data.first() else {
+            return Err(RfaError::Data {
+                problem: "no samples".into(),
+            });
+        };
+        if *k0 != 0.0 {
+            return Err(RfaError::Data {
+                problem: format!(
+                    "the first sample must be k = 0 (Q(0) is matched exactly), got k = {k0}"
+                ),
+            });
+        }
+        let n = q0.nrows();
+        let mut ks = Vec::new();
+        let mut samples = Vec::new();
+        for (i, (k, q)) in data.iter().enumerate().skip(1) {
+            if !(k.is_finite() && *k > data[i - 1].0) {
+                return Err(RfaError::Data {
+                    problem: format!(
+                        "reduced frequencies must increase, got {k} after {}",
+                        data[i - 1].0
+                    ),
+                });
+            }
+            if q.nrows() != n || q.ncols() != q0.ncols() {
+                return Err(RfaError::Data {
+                    problem: format!(
+                        "sample at k = {k} has shape {}×{}, expected {}×{}",
+                        q.nrows(),
+                        q.ncols(),
+                        n,
+                        q0.ncols()
+                    ),
+                });
+            }
+            if q.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
+                return Err(RfaError::Data {
+                    problem: format!("sample at k = {k} is not finite"),
+                });
+            }
+            ks.push(*k);
+            samples.push(q);
+        }
+        let (rows, cols) = (q0.nrows(), q0.ncols());
+        let norms = DMatrix::from_fn(rows, cols, |i, j| {
+            samples
+                .iter()
+                .map(|q| q[(i, j)].norm_sqr())
+                .sum::<f64>()
+                .sqrt()
+        });
+        let floor = 1e-3 * norms.max().max(f64::MIN_POSITIVE);
+        let weights = norms.map(|v| 1.0 / v.max(floor));
+        Ok(FitData {
+            ks,
+            q0,
+            samples,
+            weights,
+        })
+    }
+
+    /// Least-squares coefficients for the given lags and the per-element relative errors.
+    fn solve(&self, lags: &[f64]) -> (Vec<DMatrix<f64>>, DMatrix<f64>) {
+        let nk = self.ks.len();
+        let unknowns = 2 + lags.len();
+        let (rows, cols) = (self.q0.nrows(), self.q0.ncols());
+        let mut design = DMatrix::zeros(2 * nk, unknowns);
+        for (r, &k) in self.ks.iter().enumerate() {
+            // Real part row r, imaginary part row nk + r.
+            design[(nk + r, 0)] = k; // ik
+            design[(r, 1)] = -k * k; // (ik)²
+            for (m, &beta) in lags.iter().enumerate() {
+                let d = k * k + beta * beta;
+                design[(r, 2 + m)] = k * k / d; // Re ik/(ik+β)
+                design[(nk + r, 2 + m)] = k * beta / d; // Im
+            }
+        }
+        let mut rhs = DMatrix::zeros(2 * nk, rows * cols);
+        for (s, q) in self.samples.iter().enumerate() {
+            for i in 0..rows {
+                for j in 0..cols {
+                    let d = q[(i, j)] - self.q0[(i, j)];
+                    rhs[(s, i * cols + j)] = d.re;
+                    rhs[(nk + s, i * cols + j)] = d.im;
+                }
+            }
+        }
+        let svd = design.clone().svd(true, true);
+        let x = svd
+            .solve(&rhs, 1e-13 * svd.singular_values.max())
+            .expect("SVD with both factors");
+        let residual = &design * &x - &rhs;
+        let mut coefficients = vec![self.q0.map(|z| z.re)];
+        for u in 0..unknowns {
+            coefficients.push(DMatrix::from_fn(rows, cols, |i, j| x[(u, i * cols + j)]));
+        }
+        let errors = DMatrix::from_fn(rows, cols, |i, j| {
+            residual.column(i * cols + j).norm() * self.weights[(i, j)]
+        });
+        (coefficients, errors)
+    }
+
+    fn objective(&self, log_lags: &[f64]) -> f64 {
+        let lags: Vec<f64> = log_lags.iter().map(|l| l.exp()).collect();
+        let (_, errors) = self.solve(&lags);
+        errors.iter().map(|e| e * e).sum()
+    }
+}
+
+impl RationalApproximation {
+    /// Fit `data = [(k, Q(k))]` (first sample at `k = 0`, increasing `k`).
+    pub fn fit(
+        data: &[(f64, DMatrix<Complex64>)],
+        options: &RfaOptions,
+    ) -> Result<RationalApproximation, RfaError> {
+        let fit = FitData::new(data)?;
+        let m = options.lag_roots;
+        let k_max = *fit.ks.last().ok_or_else(|| RfaError::Data {
+            problem: "needs samples at k > 0".into(),
+        })?;
+        if fit.ks.len() < 2 + m {
+            return Err(RfaError::Data {
+                problem: format!(
+                    "{} samples at k > 0 cannot determine {} coefficients per element",
+                    fit.ks.len(),
+                    2 + m
+                ),
+            });
+        }
+        let initial: Vec<f64> = match &options.initial_lags {
+            Some(lags) => {
+                if lags.len() != m {
+                    return Err(RfaError::Option {
+                        field: "initial_lags",
+                        problem: format!("has {} values, lag_roots is {m}", lags.len()),
+                    });
+                }
+                if let Some(bad) = lags.iter().find(|b| !(b.is_finite() && **b > 0.0)) {
+                    return Err(RfaError::Option {
+                        field: "initial_lags",
+                        problem: format!("must be > 0, got {bad}"),
+                    });
+                }
+                lags.clone()
+            }
+            None => (0..m)
+                .map(|i| {
+                    let t = if m == 1 {
+                        1.0
+                    } else {
+                        i as f64 / (m - 1) as f64
+                    };
+                    0.1 * k_max * 10f64.powf(t)
+                })
+                .collect(),
+        };
+        let (_, initial_errors) = fit.solve(&initial);
+        let initial_max_relative_error = initial_errors.max();
+        let (lags, iterations) = if options.optimize && m > 0 {
+            let x0: Vec<f64> = initial.iter().map(|b| b.ln()).collect();
+            let (best, iterations) =
+                nelder_mead(|x| fit.objective(x), &x0, 2f64.ln(), options.max_iterations);
+            let mut lags: Vec<f64> = best.iter().map(|l| l.exp()).collect();
+            lags.sort_by(f64::total_cmp);
+            (lags, iterations)
+        } else {
+            (initial, 0)
+        };
+        let (coefficients, element_errors) = fit.solve(&lags);
+        let max_relative_error = element_errors.max();
+        Ok(RationalApproximation {
+            lag_roots: lags,
+            coefficients,
+            element_errors,
+            max_relative_error,
+            initial_max_relative_error,
+            iterations,
+        })
+    }
+
+    /// Evaluate the approximation at reduced frequency `k`.
+    pub fn evaluate(&self, k: f64) -> DMatrix<Complex64> {
+        let ik = Complex64::new(0.0, k);
+        let mut q = self.coefficients[0].map(|a| Complex64::new(a, 0.0));
+        q += self.coefficients[1].map(|a| a * ik);
+        q += self.coefficients[2].map(|a| a * ik * ik);
+        for (m, beta) in self.lag_roots.iter().enumerate() {
+            let f = ik / (ik + beta);
+            q += self.coefficients[3 + m].map(|a| a * f);
+        }
+        q
+    }
+}
+
+/// Nelder–Mead simplex minimization (reflection 1, expansion 2, contraction ½, shrink ½)
+/// from `x0` with an initial simplex of steps `step` along each axis. Returns the best
+/// point and the iterations used.
+fn nelder_mead<F: Fn(&[f64]) -> f64>(
+    f: F,
+    x0: &[f64],
+    step: f64,
+    max_iterations: usize,
+) -> (Vec<f64>, usize) {
+    let n = x0.len();
+    let mut simplex: Vec<DVector<f64>> = vec![DVector::from_column_slice(x0)];
+    for i in 0..n {
+        let mut v = DVector::from_column_slice(x0);
+        v[i] += step;
+        simplex.push(v);
+    }
+    let eval = |v: &DVector<f64>| {
+        let value = f(v.as_slice());
+        if value.is_finite() {
+            value
+        } else {
+            f64::INFINITY
+        }
+    };
+    let mut values: Vec<f64> = simplex.iter().map(eval).collect();
+    let mut iterations = 0;
+    while iterations < max_iterations {
+        iterations += 1;
+        let mut order: Vec<usize> = (0..=n).collect();
+        order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+        simplex = order.iter().map(|&i| simplex[i].clone()).collect();
+        values = order.iter().map(|&i| values[i]).collect();
+        let spread = values[n] - values[0];
+        let diameter = simplex
+            .iter()
+            .skip(1)
+            .map(|v| (v - &simplex[0]).amax())
+            .fold(0.0, f64::max);
+        if spread <= 1e-10 * (1.0 + values[0].abs()) || diameter < 1e-7 {
+            break;
+        }
+        let centroid = simplex
+            .iter()
+            .take(n)
+            .fold(DVector::zeros(n), |acc, v| acc + v)
+            / n as f64;
+        let worst = simplex[n].clone();
+        let reflected = &centroid + (&centroid - &worst);
+        let fr = eval(&reflected);
+        if fr < values[0] {
+            let expanded = &centroid + (&reflected - &centroid) * 2.0;
+            let fe = eval(&expanded);
+            if fe < fr {
+                simplex[n] = expanded;
+                values[n] = fe;
+            } else {
+                simplex[n] = reflected;
+                values[n] = fr;
+            }
+        } else if fr < values[n - 1] {
+            simplex[n] = reflected;
+            values[n] = fr;
+        } else {
+            let (contracted, fc) = if fr < values[n] {
+                let c = &centroid + (&reflected - &centroid) * 0.5;
+                let fc = eval(&c);
+                (c, fc)
+            } else {
+                let c = &centroid + (&worst - &centroid) * 0.5;
+                let fc = eval(&c);
+                (c, fc)
+            };
+            if fc < values[n].min(fr) {
+                simplex[n] = contracted;
+                values[n] = fc;
+            } else {
+                let best = simplex[0].clone();
+                for i in 1..=n {
+                    simplex[i] = &best + (&simplex[i] - &best) * 0.5;
+                    values[i] = eval(&simplex[i]);
+                }
+            }
+        }
+    }
+    let best = (0..=n)
+        .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+        .unwrap_or(0);
+    (simplex[best].as_slice().to_vec(), iterations)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aero::theodorsen::{
+        jones_function, section_matrix, theodorsen_function, JONES_LAG_ROOTS,
+    };
+
+    fn scalar_data(f: impl Fn(f64) -> Complex64) -> Vec<(f64, DMatrix<Complex64>)> {
+        default_reduced_frequencies()
+            .into_iter()
+            .map(|k| (k, DMatrix::from_element(1, 1, f(k))))
+            .collect()
+    }
+
+    fn section_data(c: impl Fn(f64) -> Complex64) -> Vec<(f64, DMatrix<Complex64>)> {
+        default_reduced_frequencies()
+            .into_iter()
+            .map(|k| {
+                let q = section_matrix(1.0, -0.2, k, c(k));
+                (k, DMatrix::from_fn(2, 2, |i, j| q[(i, j)]))
+            })
+            .collect()
+    }
+
+    fn fixed(lags: &[f64]) -> RfaOptions {
+        RfaOptions {
+            lag_roots: lags.len(),
+            optimize: false,
+            initial_lags: Some(lags.to_vec()),
+            ..RfaOptions::default()
+        }
+    }
+
+    /// Jones' C(k) is itself a two-lag Roger form: with its lags the fit is exact (1e-10,
+    /// least-squares round-off) and recovers its coefficients.
+    #[test]
+    fn jones_function_fit_is_exact() {
+        let rfa =
+            RationalApproximation::fit(&scalar_data(jones_function), &fixed(&JONES_LAG_ROOTS))
+                .unwrap();
+        assert!(rfa.max_relative_error < 1e-10, "{}", rfa.max_relative_error);
+        assert!((rfa.coefficients[3][(0, 0)] + 0.165).abs() < 1e-9);
+        assert!((rfa.coefficients[4][(0, 0)] + 0.335).abs() < 1e-9);
+        assert!(
+            rfa.coefficients[1][(0, 0)].abs() < 1e-9 && rfa.coefficients[2][(0, 0)].abs() < 1e-9
+        );
+    }
+
+    /// Theodorsen's section loads with Jones' C(k) are exactly a Roger form with Jones' lags
+    /// (C·(a + b·ik) with ik·ik/(ik+β) = ik − β·ik/(ik+β)): the 2×2 fit is exact to 1e-10.
+    #[test]
+    fn theodorsen_jones_section_fit_is_exact() {
+        let rfa =
+            RationalApproximation::fit(&section_data(jones_function), &fixed(&JONES_LAG_ROOTS))
+                .unwrap();
+        assert!(rfa.max_relative_error < 1e-10, "{}", rfa.max_relative_error);
+        for (k, q) in section_data(jones_function) {
+            assert!((rfa.evaluate(k) - &q).norm() < 1e-9 * q.norm().max(1.0));
+        }
+    }
+
+    /// Exact C(k) with 4 optimized lags: the optimum beats the initial guess, Q(0) is
+    /// reproduced exactly, and the fit error is small: measured 2.2e-2 → 6.5e-4 (194
+    /// simplex iterations); 2e-3 leaves room for platform round-off in the search path.
+    #[test]
+    fn optimized_lags_beat_initial_guess_on_exact_theodorsen() {
+        let data = section_data(theodorsen_function);
+        let rfa = RationalApproximation::fit(&data, &RfaOptions::default()).unwrap();
+        eprintln!(
+            "exact Theodorsen, 4 lags: initial {:.3e}, optimized {:.3e}, lags {:?}, {} iterations",
+            rfa.initial_max_relative_error, rfa.max_relative_error, rfa.lag_roots, rfa.iterations
+        );
+        assert!(rfa.max_relative_error < rfa.initial_max_relative_error);
+        assert!(rfa.max_relative_error < 2e-3, "{}", rfa.max_relative_error);
+        assert!(rfa.lag_roots.iter().all(|b| *b > 0.0));
+        assert_eq!(rfa.evaluate(0.0), data[0].1);
+    }
+
+    #[test]
+    fn bad_data_and_options_are_errors() {
+        let mut data = scalar_data(jones_function);
+        let e = RationalApproximation::fit(&data[1..], &RfaOptions::default()).unwrap_err();
+        assert!(e.to_string().contains("k = 0"));
+        let e = RationalApproximation::fit(&data, &fixed(&[0.1, -1.0])).unwrap_err();
+        assert!(e.to_string().contains("initial_lags must be > 0"));
+        data.swap(3, 4);
+        let e = RationalApproximation::fit(&data, &RfaOptions::default()).unwrap_err();
+        assert!(e.to_string().contains("must increase"));
+        let e =
+            RationalApproximation::fit(&scalar_data(jones_function)[..4], &RfaOptions::default())
+                .unwrap_err();
+        assert!(e.to_string().contains("cannot determine"));
+    }
+}

@@ -72,8 +72,13 @@ pub fn section_matrix(semichord: f64, a_h: f64, k: f64, c: Complex64) -> Matrix2
         let downwash = iw * h + u * alpha + b * (0.5 - a) * iw * alpha;
         let lift = PI * rho * b * b * (iw2 * h + u * iw * alpha - b * a * iw2 * alpha)
             + 2.0 * PI * rho * u * b * c * downwash;
-        let moment = PI * rho * b * b
-            * (b * a * iw2 * h - u * b * (0.5 - a) * iw * alpha - b * b * (0.125 + a * a) * iw2 * alpha)
+        let moment = PI
+            * rho
+            * b
+            * b
+            * (b * a * iw2 * h
+                - u * b * (0.5 - a) * iw * alpha
+                - b * b * (0.125 + a * a) * iw2 * alpha)
             + 2.0 * PI * rho * u * b * b * (a + 0.5) * c * downwash;
         out[(0, col)] = -lift / q;
         out[(1, col)] = moment / q;
@@ -95,7 +100,10 @@ mod tests {
             (1.0, 0.53944, -0.10027),
         ] {
             let c = theodorsen_function(k);
-            assert!((c.re - re).abs() < 1e-5 && (c.im - im).abs() < 1e-5, "k={k}: {c}");
+            assert!(
+                (c.re - re).abs() < 1e-5 && (c.im - im).abs() < 1e-5,
+                "k={k}: {c}"
+            );
         }
         // Limits: C → 1 as k → 0, C → 1/2 as k → ∞ (asymptotics: 1/2 + O(1/k)).
         assert!((theodorsen_function(1e-6) - 1.0).norm() < 1e-4);
@@ -109,7 +117,10 @@ mod tests {
         assert_eq!(jones_function(0.0), Complex64::new(1.0, 0.0));
         for i in 1..100 {
             let k = i as f64 * 0.02;
-            assert!((jones_function(k) - theodorsen_function(k)).norm() < 0.02, "k={k}");
+            assert!(
+                (jones_function(k) - theodorsen_function(k)).norm() < 0.02,
+                "k={k}"
+            );
         }
     }
 
