@@ -7,9 +7,12 @@
 //! `[−L, M]` (the downward force and the nose-up moment about the EA), so a modal basis `φ`
 //! gives `Q̄ = φᵀ Q φ`.
 
+pub mod dlm;
+mod model;
 pub mod rfa;
 pub mod section;
 pub mod theodorsen;
 
+pub use model::AeroModel;
 pub use rfa::{RationalApproximation, RfaOptions};
 pub use section::SectionCoefficients;
