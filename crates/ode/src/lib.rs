@@ -55,6 +55,9 @@ pub mod switching;
 pub mod system;
 pub mod tableau;
 
+#[cfg(test)]
+mod solver_tests;
+
 pub use control::Options;
 pub use deadband::{Band, DeadBand};
 pub use error::OdeError;
