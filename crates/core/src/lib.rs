@@ -15,10 +15,12 @@
 //! This crate does no I/O: model files are parsed from strings.
 
 pub mod aero;
+pub mod airfoil;
 pub mod error;
 pub mod freeplay;
 pub mod model;
 pub mod structure;
 
+pub use airfoil::Airfoil;
 pub use error::ModelError;
 pub use model::ModelSpec;

@@ -10,7 +10,10 @@
 //! sum over elements of the squared relative residual; initial lags log-spaced from
 //! `0.1·k_max` to `k_max`, initial simplex steps of `ln 2` on each coordinate, stopped when
 //! the spread of the simplex values is below `1e-10·(1 + f_best)` or the simplex diameter
-//! in `ln β` below `1e-7`, or after `max_iterations`.
+//! in `ln β` below `1e-7`, or after `max_iterations`. The lags are kept in
+//! `[lag_bounds.0, lag_bounds.1]` (default `[1e-3, 3·k_max]`) by clamping with a quadratic
+//! penalty on `ln β` outside: an unbounded search drives one lag to ~10³–10⁴ (a
+//! quasi-static term), which makes the time-domain lag state needlessly stiff.
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -47,6 +50,8 @@ pub struct RfaOptions {
     pub initial_lags: Option<Vec<f64>>,
     /// Iteration limit of the simplex search.
     pub max_iterations: usize,
+    /// Bounds on the lags; `None` = `[1e-3, 3·k_max]`.
+    pub lag_bounds: Option<(f64, f64)>,
 }
 
 impl Default for RfaOptions {
@@ -56,6 +61,7 @@ impl Default for RfaOptions {
             optimize: true,
             initial_lags: None,
             max_iterations: 2000,
+            lag_bounds: None,
         }
     }
 }
@@ -198,10 +204,19 @@ impl<'a> FitData<'a> {
         (coefficients, errors)
     }
 
-    fn objective(&self, log_lags: &[f64]) -> f64 {
-        let lags: Vec<f64> = log_lags.iter().map(|l| l.exp()).collect();
+    fn objective(&self, log_lags: &[f64], (lo, hi): (f64, f64)) -> f64 {
+        let (lo, hi) = (lo.ln(), hi.ln());
+        let mut penalty = 0.0;
+        let lags: Vec<f64> = log_lags
+            .iter()
+            .map(|&l| {
+                let c = l.clamp(lo, hi);
+                penalty += (l - c) * (l - c);
+                c.exp()
+            })
+            .collect();
         let (_, errors) = self.solve(&lags);
-        errors.iter().map(|e| e * e).sum()
+        errors.iter().map(|e| e * e).sum::<f64>() + penalty
     }
 }
 
@@ -254,11 +269,28 @@ impl RationalApproximation {
         };
         let (_, initial_errors) = fit.solve(&initial);
         let initial_max_relative_error = initial_errors.max();
+        let bounds = options.lag_bounds.unwrap_or((1e-3, 3.0 * k_max));
+        if !(bounds.0 > 0.0 && bounds.1 > bounds.0 && bounds.1.is_finite()) {
+            return Err(RfaError::Option {
+                field: "lag_bounds",
+                problem: format!("must satisfy 0 < lower < upper < ∞, got {bounds:?}"),
+            });
+        }
         let (lags, iterations) = if options.optimize && m > 0 {
-            let x0: Vec<f64> = initial.iter().map(|b| b.ln()).collect();
-            let (best, iterations) =
-                nelder_mead(|x| fit.objective(x), &x0, 2f64.ln(), options.max_iterations);
-            let mut lags: Vec<f64> = best.iter().map(|l| l.exp()).collect();
+            let x0: Vec<f64> = initial
+                .iter()
+                .map(|b| b.clamp(bounds.0, bounds.1).ln())
+                .collect();
+            let (best, iterations) = nelder_mead(
+                |x| fit.objective(x, bounds),
+                &x0,
+                2f64.ln(),
+                options.max_iterations,
+            );
+            let mut lags: Vec<f64> = best
+                .iter()
+                .map(|l| l.exp().clamp(bounds.0, bounds.1))
+                .collect();
             lags.sort_by(f64::total_cmp);
             (lags, iterations)
         } else {

@@ -1,0 +1,121 @@
+//! The assembled airfoil: structure, fictitious-mass basis and aerodynamics of one model.
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use crate::aero::rfa::{default_reduced_frequencies, RationalApproximation, RfaOptions};
+use crate::aero::AeroModel;
+use crate::error::ModelError;
+use crate::model::{MachSpec, ModelSpec};
+use crate::structure::{FictitiousMassBasis, StructuralModel};
+
+/// Everything built from one model file.
+#[derive(Debug, Clone)]
+pub struct Airfoil {
+    /// The validated model file.
+    pub spec: ModelSpec,
+    /// Full-order structure.
+    pub structure: StructuralModel,
+    /// Fictitious-mass basis φ_b (`reduction.modes` modes).
+    pub basis: FictitiousMassBasis,
+    /// Aerodynamics.
+    pub aero: AeroModel,
+}
+
+impl Airfoil {
+    /// Build and validate.
+    pub fn new(spec: &ModelSpec) -> Result<Airfoil, ModelError> {
+        let structure = StructuralModel::from_spec(spec)?;
+        let basis = FictitiousMassBasis::new(
+            &structure,
+            spec.reduction.modes,
+            spec.reduction.fictitious_inertia_ratio,
+        )?;
+        let aero = AeroModel::new(spec, &structure)?;
+        Ok(Airfoil {
+            spec: spec.clone(),
+            structure,
+            basis,
+            aero,
+        })
+    }
+
+    /// The Mach number at airspeed `speed` (m/s): the fixed value, or `U/a` when matched.
+    pub fn mach_at(&self, speed: f64) -> f64 {
+        match self.spec.aero.mach {
+            MachSpec::Fixed(m) => m,
+            MachSpec::Matched(_) => speed / self.spec.aero.speed_of_sound,
+        }
+    }
+
+    /// Generalized aerodynamic matrix `Q̄(k) = φ_bᵀ Q(k) φ_b` in the fictitious-mass basis.
+    pub fn modal_aero(&self, mach: f64, k: f64) -> Result<DMatrix<Complex64>, ModelError> {
+        self.aero
+            .modal_matrix(&self.structure, &self.basis.shapes, mach, k)
+    }
+
+    /// The reduced frequencies of the RFA fit: `reduction.reduced_frequencies` or the
+    /// default grid.
+    pub fn rfa_grid(&self) -> Vec<f64> {
+        self.spec
+            .reduction
+            .reduced_frequencies
+            .clone()
+            .unwrap_or_else(default_reduced_frequencies)
+    }
+
+    /// Roger approximation of `Q̄(k)` at Mach `mach` with `reduction.lag_roots` optimized lags.
+    pub fn fit_rfa(&self, mach: f64) -> Result<RationalApproximation, ModelError> {
+        let mut grid = self.rfa_grid();
+        if grid.first() != Some(&0.0) {
+            grid.insert(0, 0.0);
+        }
+        let data = grid
+            .iter()
+            .map(|&k| Ok((k, self.modal_aero(mach, k)?)))
+            .collect::<Result<Vec<_>, ModelError>>()?;
+        let options = RfaOptions {
+            lag_roots: self.spec.reduction.lag_roots,
+            ..RfaOptions::default()
+        };
+        RationalApproximation::fit(&data, &options)
+            .map_err(|e| ModelError::invalid("reduction", e.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On the seed model's DLM data (rigid and flexible, K_α = 2400, 4 modes, 4 lags) the
+    /// optimized lags beat the initial guess. The achieved errors are recorded in
+    /// docs/validation.md; we require < 5 % per element (elements below 1e-3 of the largest
+    /// are measured against that floor) so a regression in the fit shows.
+    #[test]
+    fn rfa_on_seed_dlm_data() {
+        for kind in ["rigid", "flexible"] {
+            let text = std::fs::read_to_string(format!(
+                "{}/../../sweeps/models/{kind}-ka2400.json",
+                env!("CARGO_MANIFEST_DIR")
+            ))
+            .unwrap();
+            let airfoil = Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap();
+            let rfa = airfoil.fit_rfa(0.0).unwrap();
+            eprintln!(
+                "{kind}: RFA initial {:.3e} → optimized {:.3e}, lags {:?}",
+                rfa.initial_max_relative_error, rfa.max_relative_error, rfa.lag_roots
+            );
+            assert!(rfa.max_relative_error < rfa.initial_max_relative_error);
+            let k_max = *airfoil.rfa_grid().last().unwrap();
+            assert!(rfa
+                .lag_roots
+                .iter()
+                .all(|&b| (1e-3..=3.0 * k_max).contains(&b)));
+            assert!(
+                rfa.max_relative_error < 0.05,
+                "{kind}: {}",
+                rfa.max_relative_error
+            );
+        }
+    }
+}
