@@ -434,7 +434,17 @@ pub fn classify(
         {
             return Ok(trend(out, e, &opts));
         }
-        None => return Ok(non_oscillatory(out, ts, ys, &opts)),
+        None => {
+            let half_cycles = crate::envelope::half_cycle_amplitudes(&section).len();
+            if half_cycles >= 2 {
+                return Err(ClassifyError::TooFewCycles {
+                    field: "y (after the transient)",
+                    got: half_cycles,
+                    need: 4,
+                });
+            }
+            return Ok(non_oscillatory(out, ts, ys, &opts));
+        }
         _ => {}
     }
 
@@ -475,7 +485,8 @@ fn non_oscillatory(
     ys: &[f64],
     opts: &ClassifyOptions,
 ) -> Classification {
-    // Fewer than 4 half cycles: compare the spread of the first and last thirds.
+    // At most one half cycle: a creeping (over-damped) approach to rest or a static
+    // divergence. Compare the first and last thirds.
     let k = ys.len() / 3;
     let dev = |s: &[f64]| s.iter().map(|v| v.abs()).fold(0.0, f64::max);
     let (l1, h1) = min_max(&ys[..k]);
@@ -496,7 +507,7 @@ fn non_oscillatory(
         out.class = ResponseClass::Damped;
         out.confidence = if r2 < r1 { 0.7 } else { 0.3 };
         out.reason = format!(
-            "fewer than 4 half cycles after the transient; spread {r1:.3e} -> {r2:.3e}, treated as creeping to rest near {:.4}",
+            "no oscillation after the transient; spread {r1:.3e} -> {r2:.3e}, treated as creeping to rest near {:.4}",
             out.mean
         );
     }

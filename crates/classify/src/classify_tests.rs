@@ -436,3 +436,59 @@ fn bad_options_and_input_are_reported() {
     // A constant signal is at rest.
     assert_eq!(run(&t, &y, &ClassifyOptions::default()).class, Damped);
 }
+
+/// How the transient length matters. With the default record lengths the class is the
+/// same for every transient fraction from 0 to 0.8 (checked here on every signal); the
+/// window closes at the long end when too little remains: Van der Pol at 0.95 keeps 15 time
+/// units (2 cycles) and is refused with `TooFewCycles`; Lorenz at 0.9 keeps 50 time units
+/// (≈ 60 section maxima, below the 0–1 test's 100 points) and its spectrum at that
+/// resolution is only 5% broadband, so it is misread as quasi-periodic. At the short end
+/// a transient of 0 still works for these signals because the settling part is < 5% of the
+/// section (the 95% match fraction absorbs it) — a longer growth phase would not.
+#[test]
+fn transient_window() {
+    type Case = (&'static str, (Vec<f64>, Vec<f64>), ResponseClass);
+    let cases: Vec<Case> = vec![
+        ("vdp", vdp(1.0), Lco),
+        ("duffing P4", duffing_signal(0.29, 1.0), Periodic),
+        ("lorenz", lorenz(1.0), Chaotic),
+        ("damped", damped(1.0), Damped),
+        ("offset", offset(1.0), Damped),
+        ("growing", growing(1.0), Divergent),
+        ("two-tone", two_tone(1.0), Periodic),
+        ("asymmetric", asymmetric(1.0), Periodic),
+    ];
+    for (name, (t, y), class) in &cases {
+        for f in [0.0, 0.1, 0.2, 0.3, 0.5, 0.7, 0.8] {
+            let o = ClassifyOptions {
+                transient_fraction: f,
+                ..Default::default()
+            };
+            let c = run(t, y, &o);
+            assert_eq!(c.class, *class, "{name} transient {f}: {c:?}");
+        }
+    }
+    let (t, y) = vdp(1.0);
+    let o = ClassifyOptions {
+        transient_fraction: 0.95,
+        ..Default::default()
+    };
+    let e = classify(&ResponseInput::new(&t, &y).unwrap(), &o).unwrap_err();
+    assert!(matches!(e, ClassifyError::TooFewCycles { .. }), "{e}");
+}
+
+#[test]
+fn zero_exponent_supports_quasi_periodicity() {
+    // A supplied exponent of 0 (as Benettin gives on a torus) adds a weight-2 regular vote.
+    let (t, y) = two_tone(1.0);
+    let c = classify(
+        &ResponseInput::new(&t, &y).unwrap().with_lyapunov(0.0),
+        &ClassifyOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(
+        (c.class, c.period, c.quasi_periodic),
+        (Periodic, None, true)
+    );
+    assert!(c.reason.contains("lambda"));
+}

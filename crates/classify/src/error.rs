@@ -60,6 +60,17 @@ pub enum ClassifyError {
         /// Its length.
         len_b: usize,
     },
+    /// The signal oscillates after the transient but over too few half cycles to fit an
+    /// envelope or find a period (lengthen the record or shorten the transient).
+    #[error("too few oscillation half cycles in `{field}`: got {got}, need at least {need}")]
+    TooFewCycles {
+        /// Name of the input array.
+        field: &'static str,
+        /// Half cycles found.
+        got: usize,
+        /// Minimum required.
+        need: usize,
+    },
     /// A dynamical system handed to the Lyapunov estimator misbehaved.
     #[error("trajectory problem in `{field}`: {problem}")]
     Trajectory {

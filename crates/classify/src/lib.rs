@@ -5,6 +5,50 @@
 //! ([`envelope`]), the 0–1 test for chaos ([`zero_one`]) and, for callers who can advance
 //! a companion trajectory, the largest Lyapunov exponent ([`lyapunov`]) — and combines them
 //! into a [`ResponseClass`] with an auditable [`Classification`] ([`classify()`]).
+//!
+//! The signal is a deviation from the symmetric equilibrium at 0 (so an asymmetric
+//! period-1 orbit is "periodic", not an LCO). Times are in any unit; `frequency_hz` is in
+//! cycles per that unit.
+//!
+//! ```
+//! use freeplay_classify::{
+//!     classify, largest_lyapunov_flow, ClassifyOptions, Flow, FlowLyapunovOptions, ResponseClass,
+//!     ResponseInput,
+//! };
+//!
+//! // A caller-side integrator (here explicit midpoint) for a damped oscillator.
+//! struct Osc;
+//! impl Flow for Osc {
+//!     fn dim(&self) -> usize { 2 }
+//!     fn advance(&mut self, _t: f64, x: &mut [f64], h: f64) {
+//!         let f = |x: &[f64]| [x[1], -x[0] - 0.2 * x[1]];
+//!         let k = f(x);
+//!         let m = [x[0] + 0.5 * h * k[0], x[1] + 0.5 * h * k[1]];
+//!         let k = f(&m);
+//!         x[0] += h * k[0];
+//!         x[1] += h * k[1];
+//!     }
+//! }
+//!
+//! let (mut x, h) = ([1.0, 0.0], 0.01);
+//! let (mut t, mut y) = (vec![], vec![]);
+//! for i in 0..20_000 {
+//!     t.push(i as f64 * h);
+//!     y.push(x[0]);
+//!     Osc.advance(i as f64 * h, &mut x, h);
+//! }
+//! let lyap = largest_lyapunov_flow(
+//!     &mut Osc,
+//!     &[1.0, 0.0],
+//!     &FlowLyapunovOptions { transient: 0.0, duration: 100.0, ..Default::default() },
+//! )?;
+//! assert!((lyap.exponent + 0.1).abs() < 0.01); // −ζω
+//! let input = ResponseInput::new(&t, &y)?.with_lyapunov(lyap.exponent);
+//! let c = classify(&input, &ClassifyOptions::default())?;
+//! assert_eq!(c.class, ResponseClass::Damped);
+//! println!("{}: {}", serde_json::to_string(&c.class)?, c.reason);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod classify;
 pub mod envelope;
