@@ -170,9 +170,9 @@ mod tests {
     /// 1.8/1.4 % (1); AR 100: 1.0 %, 0.8/0.9 %, 0.9/1.2 %, 0.9/1.4 %, 1.7/1.5 %.
     /// The finite-span deficit is of order 1/AR (lifting line), the rest is the chordwise
     /// discretization (≈ 1–2 % with 10 boxes at k ≤ 1), so AR 100 must be within
-    /// 3/AR + 2 % and below AR 20 at every k. AR 500 is checked steady only (2.0e-3 ≤ 1/AR
-    /// + 0.2 %): with box width = chord it has 2500 boxes, too slow for the unit tests, and
-    /// wider boxes are not converged spanwise at k > 0.1 (see docs/validation.md).
+    /// 3/AR + 2 % and below AR 20 at every k. AR 500 is checked steady only (2.0e-3, within
+    /// 1/AR plus 0.2 %): with box width = chord it has 2500 boxes, too slow for the unit
+    /// tests, and wider boxes are not converged spanwise at k > 0.1 (docs/validation.md).
     #[test]
     fn dlm_tends_to_theodorsen_with_aspect_ratio() {
         let ks = [0.0, 0.1, 0.3, 0.5, 1.0];
