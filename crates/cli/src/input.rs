@@ -23,3 +23,22 @@ pub fn read_model(path: &Path) -> Result<ModelSpec, InputError> {
         .map_err(|e| InputError(format!("cannot read model file {}: {e}", path.display())))?;
     ModelSpec::from_json(&text).map_err(|e| InputError(format!("{}: {e}", path.display())))
 }
+
+/// Parse a comma-separated list of finite numbers given to option `name`.
+pub fn parse_list(name: &str, text: &str) -> Result<Vec<f64>, InputError> {
+    let values = text
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| InputError(format!("{name}: `{s}` is not a finite number")))
+        })
+        .collect::<Result<Vec<f64>, InputError>>()?;
+    if values.is_empty() {
+        return Err(InputError(format!("{name}: no values given")));
+    }
+    Ok(values)
+}

@@ -24,12 +24,15 @@ enum Command {
     /// Natural frequencies of the linear model, the uncoupled ones and the fictitious-mass
     /// reduced model's.
     Modes(commands::modes::Args),
+    /// Section coefficients of rigid motion and the Roger fit of the modal aerodynamics.
+    Aero(commands::aero::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Modes(args) => commands::modes::run(&args),
+        Command::Aero(args) => commands::aero::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

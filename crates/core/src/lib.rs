@@ -17,6 +17,7 @@
 pub mod aero;
 pub mod airfoil;
 pub mod error;
+pub mod flutter;
 pub mod freeplay;
 pub mod model;
 pub mod structure;
