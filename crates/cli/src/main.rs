@@ -26,6 +26,14 @@ enum Command {
     Modes(commands::modes::Args),
     /// Section coefficients of rigid motion and the Roger fit of the modal aerodynamics.
     Aero(commands::aero::Args),
+    /// Linear flutter (V-g or p-k) and static divergence.
+    Flutter(commands::flutter::Args),
+    /// Describing-function limit-cycle speeds and frequencies against amplitude.
+    Lco(commands::lco::Args),
+    /// Frequencies and flutter/divergence speeds against pitch stiffness or thickness.
+    Study(commands::study::Args),
+    /// Classify a measured or simulated signal from a CSV file.
+    Classify(commands::classify::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +41,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Modes(args) => commands::modes::run(&args),
         Command::Aero(args) => commands::aero::run(&args),
+        Command::Flutter(args) => commands::flutter::run(&args),
+        Command::Lco(args) => commands::lco::run(&args),
+        Command::Study(args) => commands::study::run(&args),
+        Command::Classify(args) => commands::classify::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

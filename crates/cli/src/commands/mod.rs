@@ -1,4 +1,8 @@
 //! One module per subcommand.
 
 pub mod aero;
+pub mod classify;
+pub mod flutter;
+pub mod lco;
 pub mod modes;
+pub mod study;
