@@ -7,7 +7,7 @@ BIN := target/release/freeplay
 all: build
 
 build:
-	$(CARGO) build --release --workspace --bins
+	$(CARGO) build --release -p freeplay-cli
 
 # The main job on the built-in default (the seed's flexible K_α = 2400 model's modes for
 # now; the sweep engine replaces it with sweeps/default.json).
