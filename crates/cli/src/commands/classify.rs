@@ -1,12 +1,275 @@
-//! `freeplay classify` (being built).
+//! `freeplay classify --input SERIES.csv --column NAME [--time-column t] [--transient T]
+//! [--json]`: classify a user's own signal (simulation or wind-tunnel record).
+
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
+use freeplay_classify::{classify, Classification, ClassifyOptions, ResponseInput};
+use serde_json::json;
+
+use crate::input::InputError;
+
+/// Default transient: this fraction of the record, from its first time.
+const DEFAULT_TRANSIENT_FRACTION: f64 = 0.2;
 
 /// Arguments of `freeplay classify`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// CSV file with a header row naming the columns (comma separated; blank lines and
+    /// lines starting with `#` are skipped). Samples may be non-uniform in time.
+    #[arg(long)]
+    pub input: PathBuf,
+    /// Header name of the signal column to classify (a deviation from the symmetric
+    /// equilibrium at 0, e.g. the pitch angle).
+    #[arg(long)]
+    pub column: String,
+    /// Header name of the time column (strictly increasing, any unit; frequencies are
+    /// reported in cycles per that unit).
+    #[arg(long, default_value = "t")]
+    pub time_column: String,
+    /// End of the transient, in the time column's units: rows with t < T are not
+    /// classified (they only serve as the reference amplitude of the at-rest test).
+    /// Default: the first 20 % of the record, T = t_first + 0.2 (t_last - t_first).
+    #[arg(long, value_name = "T")]
+    pub transient: Option<f64>,
+    /// Print one JSON object on stdout instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+}
 
-/// Not built yet.
-pub fn run(_args: &Args) -> Result<()> {
-    anyhow::bail!("freeplay classify is not built yet")
+/// The two columns read from the file.
+#[derive(Debug)]
+struct Series {
+    t: Vec<f64>,
+    y: Vec<f64>,
+}
+
+/// Split one CSV line into fields: comma separated, fields optionally in double quotes
+/// (`""` inside quotes is a quote), surrounding whitespace trimmed.
+fn split_fields(line: &str) -> Vec<String> {
+    let mut fields = Vec::new();
+    let mut cur = String::new();
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => fields.push(std::mem::take(&mut cur).trim().to_string()),
+            _ => cur.push(c),
+        }
+    }
+    fields.push(cur.trim().to_string());
+    fields
+}
+
+/// Index of `name` in the header, or an error listing the available columns.
+fn column_index(
+    path: &Path,
+    header: &[String],
+    name: &str,
+    option: &str,
+) -> Result<usize, InputError> {
+    let mut hits = header.iter().enumerate().filter(|(_, h)| *h == name);
+    match (hits.next(), hits.next()) {
+        (Some((i, _)), None) => Ok(i),
+        (Some(_), Some(_)) => Err(InputError(format!(
+            "{}: column `{name}` ({option}) appears more than once in the header",
+            path.display()
+        ))),
+        (None, _) => Err(InputError(format!(
+            "{}: no column `{name}` ({option}); available columns: {}",
+            path.display(),
+            header
+                .iter()
+                .map(|h| format!("`{h}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))),
+    }
+}
+
+/// Read the time and signal columns; every error names the file, and the row (data rows
+/// count from 1 after the header; the file line is given too) and column where relevant.
+fn read_series(path: &Path, time_column: &str, column: &str) -> Result<Series, InputError> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| InputError(format!("cannot read input file {}: {e}", path.display())))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        InputError(format!(
+            "{}: not a UTF-8 text file ({e}); expected CSV",
+            path.display()
+        ))
+    })?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let Some((_, header_line)) = lines.next() else {
+        return Err(InputError(format!(
+            "{}: the file is empty; expected a header row naming the columns (e.g. `t,alpha`) and data rows",
+            path.display()
+        )));
+    };
+    let header = split_fields(header_line);
+    let it = column_index(path, &header, time_column, "--time-column")?;
+    let iy = column_index(path, &header, column, "--column")?;
+    let mut series = Series {
+        t: Vec::new(),
+        y: Vec::new(),
+    };
+    for (row, (line_no, line)) in lines.enumerate() {
+        let row = row + 1;
+        let fields = split_fields(line);
+        let cell = |i: usize, name: &str| -> Result<f64, InputError> {
+            let s = fields.get(i).ok_or_else(|| {
+                InputError(format!(
+                    "{}: row {row} (line {line_no}) has {} fields, column `{name}` is field {} of the header",
+                    path.display(),
+                    fields.len(),
+                    i + 1
+                ))
+            })?;
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    InputError(format!(
+                        "{}: row {row} (line {line_no}), column `{name}`: `{s}` is not a finite number",
+                        path.display()
+                    ))
+                })
+        };
+        let t = cell(it, time_column)?;
+        let y = cell(iy, column)?;
+        if let Some(&prev) = series.t.last() {
+            if t <= prev {
+                return Err(InputError(format!(
+                    "{}: time column `{time_column}` is not strictly increasing at row {row} (line {line_no}): {t} after {prev}",
+                    path.display()
+                )));
+            }
+        }
+        series.t.push(t);
+        series.y.push(y);
+    }
+    Ok(series)
+}
+
+/// `x` with at most 6 decimals, trailing zeros removed.
+fn short(x: f64) -> String {
+    let s = format!("{x:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// Human-readable summary.
+fn summary(args: &Args, s: &Series, transient: f64, analysed: usize, c: &Classification) -> String {
+    let class = serde_json::to_value(c.class)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_else(|| format!("{:?}", c.class));
+    let period = match (c.period, c.quasi_periodic) {
+        (Some(p), _) => format!("period {p}"),
+        (None, true) => "quasi-periodic, no period".into(),
+        (None, false) => "no period".into(),
+    };
+    let lyap = match c.largest_lyapunov {
+        Some(l) => format!("{l:.4e} per unit of `{}`", args.time_column),
+        None => "not known".into(),
+    };
+    let k = c
+        .zero_one_k
+        .map_or("n/a".to_string(), |k| format!("{k:.3}"));
+    format!(
+        "{} column `{}`: {} rows, analysed t >= {} ({analysed} rows)\n\
+         class:      {class} ({period})\n\
+         amplitude:  {:.6} (half peak-to-peak), mean {:.6}, max |y| {:.6}\n\
+         frequency:  {:.6} cycles per unit of `{}` (dominant)\n\
+         chaos:      largest Lyapunov exponent {lyap}; 0-1 test K {k}; broadband fraction {:.3}\n\
+         confidence: {:.3}\n\
+         reason:     {}",
+        args.input.display(),
+        args.column,
+        s.t.len(),
+        short(transient),
+        c.amplitude,
+        c.mean,
+        c.max_abs,
+        c.frequency_hz,
+        args.time_column,
+        c.broadband_fraction,
+        c.confidence,
+        c.reason
+    )
+}
+
+/// Read the two columns, drop the transient and classify the rest.
+pub fn run(args: &Args) -> Result<()> {
+    let series = read_series(&args.input, &args.time_column, &args.column)?;
+    let opts = ClassifyOptions::default();
+    let need = opts.min_samples;
+    let n = series.t.len();
+    if n < need {
+        return Err(InputError(format!(
+            "{}: too few data rows: got {n}, need at least {need} (after the transient)",
+            args.input.display()
+        ))
+        .into());
+    }
+    let (t0, t1) = (series.t[0], series.t[n - 1]);
+    let transient = match args.transient {
+        Some(t) if !t.is_finite() => {
+            return Err(InputError(format!("--transient must be finite, got {t}")).into())
+        }
+        Some(t) => t,
+        None => t0 + DEFAULT_TRANSIENT_FRACTION * (t1 - t0),
+    };
+    let analysed = n - series.t.partition_point(|&t| t < transient);
+    if analysed < need {
+        return Err(InputError(format!(
+            "{}: too few data rows after the transient: {analysed} rows have `{}` >= {transient} (of {n}), need at least {need}; lower --transient or give a longer record",
+            args.input.display(),
+            args.time_column
+        ))
+        .into());
+    }
+    let bad = |e: freeplay_classify::ClassifyError| {
+        InputError(format!(
+            "{}: column `{}`: {e}",
+            args.input.display(),
+            args.column
+        ))
+    };
+    let input = ResponseInput::new(&series.t, &series.y).map_err(bad)?;
+    let opts = ClassifyOptions {
+        transient_time: Some(transient),
+        ..opts
+    };
+    let c = classify(&input, &opts).map_err(bad)?;
+    if args.json {
+        let mut v = serde_json::to_value(&c)?;
+        if let Some(obj) = v.as_object_mut() {
+            let extra = json!({
+                "input": args.input.display().to_string(),
+                "column": args.column,
+                "time_column": args.time_column,
+                "transient": transient,
+                "rows": n,
+                "rows_analysed": analysed,
+                "t_start": t0,
+                "t_end": t1,
+            });
+            if let Some(extra) = extra.as_object() {
+                obj.extend(extra.clone());
+            }
+        }
+        println!("{}", serde_json::to_string(&v)?);
+    } else {
+        println!("{}", summary(args, &series, transient, analysed, &c));
+    }
+    Ok(())
 }
