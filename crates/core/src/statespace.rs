@@ -1,0 +1,356 @@
+//! The aeroelastic state-space system in the fictitious-mass modal coordinates with Roger
+//! lag states (derived here; the seed's eqs. 11, 17–20 are garbled in the extraction).
+//!
+//! Equation of motion in the basis `φ_b` (`u = φ_b ū`), airspeed `U`, `q = ρU²/2`:
+//!
+//! `GM·ü + GC·u̇ + GK₀·ū + φ_αᵀ f(α) = F̄`, `α = φ_α·ū`,
+//!
+//! with the Roger aerodynamics in the time domain (`ik ↔ (b/U)·d/dt`):
+//!
+//! `F̄ = q[A₁ū + (b/U)A₂ū̇ + (b/U)²A₃ü + Σ_m A_{m+3}x_m]`, `ẋ_m = ū̇ − (U/b)β_m x_m`
+//!
+//! (`x_m ↔ ik/(ik + β_m)·ū` in the frequency domain). Hence
+//! `M̄ü = −C̄ū̇ − K̄ū − φ_αᵀ f(α) + qΣA_{m+3}x_m` with `M̄ = GM − q(b/U)²A₃`,
+//! `C̄ = GC − q(b/U)A₂`, `K̄ = GK₀ − qA₁`.
+//!
+//! State `x = [ū̇, ū, x₁, …, x_M]` (size `(2 + M)·n`). The freeplay force is linear in each
+//! region: `f = K_α(α ∓ s)` above/below the gap, 0 inside, so `ẋ = A_r x + b_r` with
+//! `A_upper = A_lower = A_gap − [M̄⁻¹K_α φ_αᵀφ_α in the ū̇–ū block]` and
+//! `b_upper = −b_lower = [M̄⁻¹φ_αᵀK_α s, 0, …]`.
+//!
+//! `GC` is modal damping with ratio `ζ` in the modes of the reduced linear model (pitch
+//! spring in place), seed eq. (16). At `U = 0` there are no aerodynamic forces and no lag
+//! states (the in-vacuo structure, the seed's Fig. 8).
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::aero::RationalApproximation;
+use crate::error::ModelError;
+use crate::structure::modal_damping;
+use crate::Airfoil;
+
+/// The three regions of the freeplay: `Lower` α < −s, `Gap` |α| ≤ s, `Upper` α > s.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Region {
+    /// α < −s.
+    Lower,
+    /// |α| ≤ s.
+    Gap,
+    /// α > s.
+    Upper,
+}
+
+/// Piecewise-linear state-space system `ẋ = A_r x + b_r` of the airfoil at one airspeed.
+#[derive(Debug, Clone)]
+pub struct StateSpace {
+    /// Airspeed U, m/s.
+    pub velocity: f64,
+    /// Freeplay half-gap s, rad (0 for the linear model).
+    pub gap: f64,
+    /// Number of modal coordinates n.
+    pub modes: usize,
+    /// Lag roots used (empty at U = 0).
+    pub lag_roots: Vec<f64>,
+    /// `A` of the gap region (pitch spring slack).
+    pub a_gap: DMatrix<f64>,
+    /// `A` above and below the gap (pitch spring engaged).
+    pub a_engaged: DMatrix<f64>,
+    /// `b` of the upper region (`b_lower = −b_upper`, `b_gap = 0`).
+    pub b_upper: DVector<f64>,
+    /// Output rows: α, α̇, h, ḣ and the leading-edge displacement `w_le` (positive down).
+    pub outputs: Outputs,
+}
+
+/// Output rows `y = row·x` (SI units, radians).
+#[derive(Debug, Clone)]
+pub struct Outputs {
+    /// Pitch α.
+    pub alpha: DVector<f64>,
+    /// Pitch rate α̇.
+    pub alpha_dot: DVector<f64>,
+    /// Plunge h at the EA, positive down.
+    pub h: DVector<f64>,
+    /// Plunge rate ḣ.
+    pub h_dot: DVector<f64>,
+    /// Leading-edge displacement z(0), positive down.
+    pub w_le: DVector<f64>,
+}
+
+impl StateSpace {
+    /// Assemble at airspeed `velocity` with the Roger fit `rfa` (ignored at `U = 0`) and
+    /// half-gap `gap` (rad; 0 = linear model).
+    pub fn new(
+        airfoil: &Airfoil,
+        rfa: &RationalApproximation,
+        velocity: f64,
+        gap: f64,
+    ) -> Result<StateSpace, ModelError> {
+        if !(velocity.is_finite() && velocity >= 0.0) {
+            return Err(ModelError::invalid(
+                "velocity",
+                format!("must be a finite number >= 0, got {velocity}"),
+            ));
+        }
+        let s = &airfoil.structure;
+        let basis = &airfoil.basis;
+        let n = basis.len();
+        let gm = basis.generalized_mass(s);
+        let gk0 = basis.generalized_nominal_stiffness(s);
+        let gk_linear = basis.generalized_linear_stiffness(s);
+        let gc = modal_damping(&gk_linear, &gm, s.damping_ratio)?;
+        let phi_alpha = &basis.pitch_row;
+        let b = airfoil.aero.semichord();
+        let lags: Vec<f64> = if velocity > 0.0 {
+            rfa.lag_roots.clone()
+        } else {
+            Vec::new()
+        };
+        let nl = lags.len();
+        let size = (2 + nl) * n;
+        let (m_bar, c_bar, k_bar) = if velocity > 0.0 {
+            let q = 0.5 * airfoil.spec.aero.air_density * velocity * velocity;
+            let tb = b / velocity;
+            (
+                &gm - &rfa.coefficients[2] * (q * tb * tb),
+                &gc - &rfa.coefficients[1] * (q * tb),
+                &gk0 - &rfa.coefficients[0] * q,
+            )
+        } else {
+            (gm.clone(), gc.clone(), gk0.clone())
+        };
+        let m_inv = m_bar.clone().try_inverse().ok_or(ModelError::Numerical {
+            what: "aeroelastic mass matrix M̄ = GM − q(b/U)²A₃",
+            detail: format!("singular at U = {velocity}"),
+        })?;
+        let mut a_gap = DMatrix::zeros(size, size);
+        a_gap
+            .view_mut((0, 0), (n, n))
+            .copy_from(&(-&m_inv * &c_bar));
+        a_gap
+            .view_mut((0, n), (n, n))
+            .copy_from(&(-&m_inv * &k_bar));
+        for i in 0..n {
+            a_gap[(n + i, i)] = 1.0;
+        }
+        if nl > 0 {
+            let q = 0.5 * airfoil.spec.aero.air_density * velocity * velocity;
+            for (m, beta) in lags.iter().enumerate() {
+                let o = (2 + m) * n;
+                a_gap
+                    .view_mut((0, o), (n, n))
+                    .copy_from(&(&m_inv * &rfa.coefficients[3 + m] * q));
+                for i in 0..n {
+                    a_gap[(o + i, i)] = 1.0;
+                    a_gap[(o + i, o + i)] = -(velocity / b) * beta;
+                }
+            }
+        }
+        let spring = &m_inv * (phi_alpha * phi_alpha.transpose()) * s.pitch_stiffness;
+        let mut a_engaged = a_gap.clone();
+        {
+            let mut block = a_engaged.view_mut((0, n), (n, n));
+            block -= &spring;
+        }
+        let mut b_upper = DVector::zeros(size);
+        b_upper
+            .rows_mut(0, n)
+            .copy_from(&(&m_inv * phi_alpha * (s.pitch_stiffness * gap)));
+        let row = |offset: usize, v: &DVector<f64>| {
+            let mut r = DVector::zeros(size);
+            r.rows_mut(offset, n).copy_from(v);
+            r
+        };
+        let (n_le, _) = s.interpolation(0.0);
+        let w_le_modal = basis.shapes.transpose() * DVector::from_vec(n_le);
+        let outputs = Outputs {
+            alpha: row(n, phi_alpha),
+            alpha_dot: row(0, phi_alpha),
+            h: row(n, &basis.plunge_row),
+            h_dot: row(0, &basis.plunge_row),
+            w_le: row(n, &w_le_modal),
+        };
+        Ok(StateSpace {
+            velocity,
+            gap,
+            modes: n,
+            lag_roots: lags,
+            a_gap,
+            a_engaged,
+            b_upper,
+            outputs,
+        })
+    }
+
+    /// State size `(2 + M)·n`.
+    pub fn size(&self) -> usize {
+        self.a_gap.nrows()
+    }
+
+    /// `(A_r, b_r)` of a region.
+    pub fn region(&self, region: Region) -> (DMatrix<f64>, DVector<f64>) {
+        match region {
+            Region::Gap => (self.a_gap.clone(), DVector::zeros(self.size())),
+            Region::Upper => (self.a_engaged.clone(), self.b_upper.clone()),
+            Region::Lower => (self.a_engaged.clone(), -&self.b_upper),
+        }
+    }
+
+    /// Eigenvalues (1/s) of the linear system (pitch spring engaged, no gap).
+    pub fn linear_eigenvalues(&self) -> Vec<num_complex::Complex64> {
+        self.a_engaged
+            .clone()
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .collect()
+    }
+
+    /// Initial state of seed eq. (21): `α₀ = s + α_e1`, a rigid rotation by `s` about the EA
+    /// plus the full-order linear model's first mode, each projected on the basis by
+    /// mass-weighted least squares, the mode scaled so that the modal model's pitch is
+    /// exactly `α₀`; velocities and lag states 0. `alpha0` in rad.
+    pub fn initial_state(
+        &self,
+        airfoil: &Airfoil,
+        alpha0: f64,
+    ) -> Result<DVector<f64>, ModelError> {
+        let s = &airfoil.structure;
+        let nd = s.dofs();
+        let mut rotation = DVector::zeros(nd);
+        match &s.mesh {
+            Some(mesh) => {
+                for i in 0..=mesh.elements {
+                    rotation[2 * i] = mesh.node_position(i) - s.elastic_axis_x;
+                    rotation[2 * i + 1] = 1.0;
+                }
+            }
+            None => rotation[s.pitch_dof] = 1.0,
+        }
+        let modes = s.linear_modes()?;
+        let first = modes.shapes.column(0).into_owned();
+        let phi = &airfoil.basis.shapes;
+        let gm = airfoil.basis.generalized_mass(s);
+        let project = |u: DVector<f64>| -> Result<DVector<f64>, ModelError> {
+            let rhs = phi.transpose() * &s.mass * u;
+            gm.clone().lu().solve(&rhs).ok_or(ModelError::Numerical {
+                what: "initial condition",
+                detail: "singular generalized mass".into(),
+            })
+        };
+        let rotation_modal = project(rotation)?;
+        let first_modal = project(first)?;
+        let phi_alpha = &airfoil.basis.pitch_row;
+        let first_pitch = phi_alpha.dot(&first_modal);
+        if first_pitch.abs() < 1e-12 * first_modal.amax() {
+            return Err(ModelError::Numerical {
+                what: "initial condition",
+                detail: "the first linear mode has no pitch".into(),
+            });
+        }
+        // Scale the projected mode so that the modal model's pitch is exactly α₀.
+        let rotation_pitch = phi_alpha.dot(&rotation_modal);
+        let modal = &rotation_modal * self.gap
+            + &first_modal * ((alpha0 - self.gap * rotation_pitch) / first_pitch);
+        let mut x = DVector::zeros(self.size());
+        x.rows_mut(self.modes, self.modes).copy_from(&modal);
+        Ok(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ModelSpec;
+    use num_complex::Complex64;
+
+    fn seed(kind: &str, ka: u32) -> Airfoil {
+        let text = std::fs::read_to_string(format!(
+            "{}/../../sweeps/models/{kind}-ka{ka}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
+    }
+
+    /// At U = 0 the eigenvalues are those of the modally damped reduced structure:
+    /// λ = −ζω ± iω√(1 − ζ²) for each reduced-model frequency ω.
+    #[test]
+    fn in_vacuo_eigenvalues_are_damped_modes() {
+        let airfoil = seed("flexible", 2400);
+        let rfa = airfoil.fit_rfa(0.0).unwrap();
+        let ss = StateSpace::new(&airfoil, &rfa, 0.0, 0.0).unwrap();
+        assert_eq!(ss.size(), 2 * airfoil.basis.len());
+        let zeta = airfoil.structure.damping_ratio;
+        let mut eig = ss.linear_eigenvalues();
+        eig.retain(|l| l.im > 0.0);
+        eig.sort_by(|a, b| a.im.total_cmp(&b.im));
+        let freqs = airfoil
+            .basis
+            .linear_frequencies(&airfoil.structure)
+            .unwrap();
+        for (l, w) in eig.iter().zip(&freqs) {
+            let expected = Complex64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt());
+            // Non-symmetric eigensolver on GM ≈ I (round-off 1e-12): 1e-8 relative.
+            assert!((l - expected).norm() < 1e-8 * w, "{l} vs {expected}");
+        }
+    }
+
+    /// The derivation, checked algebraically: every eigenvalue p of the state matrix makes
+    /// the Laplace-domain flutter matrix singular,
+    /// det(p²GM + pGC + GK − q·Q̃(p b/U)) = 0, with Q̃ the Roger form continued to
+    /// ik → p b/U. Smallest singular value below 1e-8 of the matrix norm.
+    #[test]
+    fn state_matrix_eigenvalues_solve_the_rfa_flutter_determinant() {
+        for (kind, ka) in [("rigid", 800), ("flexible", 2400)] {
+            let airfoil = seed(kind, ka);
+            let rfa = airfoil.fit_rfa(0.0).unwrap();
+            let u = 150.0;
+            let ss = StateSpace::new(&airfoil, &rfa, u, 0.0).unwrap();
+            let s = &airfoil.structure;
+            let gm = airfoil.basis.generalized_mass(s);
+            let gk = airfoil.basis.generalized_linear_stiffness(s);
+            let gc = modal_damping(&gk, &gm, s.damping_ratio).unwrap();
+            let b = airfoil.aero.semichord();
+            let q = 0.5 * airfoil.spec.aero.air_density * u * u;
+            let c = |m: &DMatrix<f64>| m.map(|v| Complex64::new(v, 0.0));
+            for p in ss.linear_eigenvalues() {
+                let sb = p * b / u;
+                let mut qt = c(&rfa.coefficients[0])
+                    + c(&rfa.coefficients[1]) * sb
+                    + c(&rfa.coefficients[2]) * sb * sb;
+                for (m, beta) in rfa.lag_roots.iter().enumerate() {
+                    qt += c(&rfa.coefficients[3 + m]) * (sb / (sb + beta));
+                }
+                let f = c(&gm) * (p * p) + c(&gc) * p + c(&gk) - qt * Complex64::new(q, 0.0);
+                let sv = f.clone().svd(false, false).singular_values;
+                assert!(
+                    sv.min() < 1e-8 * sv.max(),
+                    "{kind}: p = {p}, σ_min/σ_max = {}",
+                    sv.min() / sv.max()
+                );
+            }
+        }
+    }
+
+    /// The initial condition has pitch α₀ exactly (by construction, to round-off) and
+    /// scales with (s, α₀) together; the rigid rotation by s alone gives α = s exactly (the
+    /// rigid pitch mode is in the fictitious-mass basis).
+    #[test]
+    fn initial_state_has_the_requested_pitch() {
+        for kind in ["rigid", "flexible"] {
+            let airfoil = seed(kind, 2400);
+            let rfa = airfoil.fit_rfa(0.0).unwrap();
+            let s = 0.5f64.to_radians();
+            let ss = StateSpace::new(&airfoil, &rfa, 180.0, s).unwrap();
+            let x0 = ss.initial_state(&airfoil, 3.0 * s).unwrap();
+            let alpha = ss.outputs.alpha.dot(&x0);
+            assert!((alpha - 3.0 * s).abs() < 1e-12 * s, "{kind}: {alpha}");
+            let at_gap = ss.initial_state(&airfoil, s).unwrap();
+            assert!((ss.outputs.alpha.dot(&at_gap) - s).abs() < 1e-12 * s);
+            assert_eq!(ss.outputs.alpha_dot.dot(&x0), 0.0);
+            let ss2 = StateSpace::new(&airfoil, &rfa, 180.0, 2.0 * s).unwrap();
+            let x2 = ss2.initial_state(&airfoil, 6.0 * s).unwrap();
+            assert!((&x2 - &x0 * 2.0).norm() < 1e-12 * x2.norm());
+        }
+    }
+}
