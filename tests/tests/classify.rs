@@ -300,6 +300,26 @@ fn too_few_rows_exits_2() {
 }
 
 #[test]
+fn too_few_cycles_exits_2() {
+    // sin(0.6 t) on t ∈ [0, 29.5]: three half cycles after the default transient.
+    let mut text = String::from("t,y\n");
+    for i in 0..60 {
+        let t = i as f64 * 0.5;
+        text.push_str(&format!("{t},{}\n", (0.6 * t).sin()));
+    }
+    assert_bad_csv(
+        "few_cycles.csv",
+        &text,
+        &[],
+        &[
+            "too few oscillation half cycles",
+            "got 3, need at least 4",
+            "lower --transient or give a longer record",
+        ],
+    );
+}
+
+#[test]
 fn non_monotonic_time_exits_2() {
     // Row 6 (t = 0.5) repeats row 5's time 0.4.
     let text = sine_csv(100).replacen("0.5,", "0.4,", 1);

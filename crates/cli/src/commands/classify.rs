@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use freeplay_classify::{classify, Classification, ClassifyOptions, ResponseInput};
+use freeplay_classify::{classify, Classification, ClassifyError, ClassifyOptions, ResponseInput};
 use serde_json::json;
 
 use crate::input::InputError;
@@ -237,9 +237,15 @@ pub fn run(args: &Args) -> Result<()> {
         ))
         .into());
     }
-    let bad = |e: freeplay_classify::ClassifyError| {
+    let bad = |e: ClassifyError| {
+        let hint = match e {
+            ClassifyError::TooFewCycles { .. } | ClassifyError::TooFewSamples { .. } => {
+                "; lower --transient or give a longer record"
+            }
+            _ => "",
+        };
         InputError(format!(
-            "{}: column `{}`: {e}",
+            "{}: column `{}`: {e}{hint}",
             args.input.display(),
             args.column
         ))
