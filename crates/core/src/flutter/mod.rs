@@ -1,2 +1,33 @@
 //! Frequency-domain flutter analysis: V-g and p-k, divergence, describing-function LCO,
 //! parameter studies.
+//!
+//! Conventions (as in the rest of the crate): harmonic motion `u·e^{iωt}`, reduced
+//! frequency `k = ωb/U` with `b` the semichord, aerodynamic forces `F = q·Q(k)·u`,
+//! `q = ρU²/2`. Structural damping is hysteretic in the V-g convention, `(1 + ig)·GK`, with
+//! `g_s = 2ζ` from the model's `damping_ratio`.
+//!
+//! ```no_run
+//! use freeplay_core::flutter::{vg, divergence, AeroTable, FlutterSystem, Order, VgOptions};
+//! # let spec = freeplay_core::ModelSpec::from_json("{}").unwrap();
+//! let airfoil = freeplay_core::Airfoil::new(&spec).unwrap();
+//! let system = FlutterSystem::new(&airfoil, Order::Reduced);
+//! let table = AeroTable::new();
+//! let result = vg(&system, &table, &VgOptions::default()).unwrap();
+//! let div = divergence(&system, &table).unwrap();
+//! println!("{:?} {:?}", result.flutter, div);
+//! ```
+
+pub mod divergence;
+pub mod eigen;
+pub mod system;
+pub mod vg;
+
+pub use divergence::{divergence, divergence_at_mach, Divergence};
+pub use system::{AeroTable, FlutterSystem, Order};
+pub use vg::{
+    default_vg_grid, log_grid, vg, vg_at_mach, FlutterPoint, SearchRange, VgBranch, VgOptions,
+    VgPoint, VgResult,
+};
+
+#[cfg(test)]
+pub(crate) mod tests;

@@ -1,0 +1,213 @@
+//! The linear flutter equations of an airfoil and a cache of its aerodynamic matrices.
+//!
+//! Equation of motion (harmonic `u·e^{iωt}`, generalized coordinates `u`):
+//!
+//! `[−ω²·GM + (1 + ig)·GK − q·Q̄(k)]·u = 0`, `q = ρU²/2`, `k = ωb/U`,
+//!
+//! with `GK = GK₀ + ν·K_α φ_αᵀφ_α` (`ν = 1` for the linear model, `ν = N(A)/K_α` for the
+//! describing-function LCO) and `g` the hysteretic (V-g) structural damping.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use crate::error::ModelError;
+use crate::Airfoil;
+
+/// Which structural model the flutter equations are written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Order {
+    /// The fictitious-mass basis φ_b (`reduction.modes` modes) with the pitch spring
+    /// restored: `GM = φ_bᵀMφ_b`, `GK = GK₀ + K_α φ_αᵀφ_α`, `Q̄ = φ_bᵀQφ_b`.
+    #[default]
+    Reduced,
+    /// The full-order finite-element model: `M`, `K₀ + K_α e_α e_αᵀ`, `Q`.
+    Full,
+}
+
+/// A cache of full-order aerodynamic matrices `Q(k)` keyed by `(M, k)`, shared by every
+/// analysis of one aerodynamic geometry (chord, elastic axis, mesh, `aero` options).
+///
+/// `Q` in the full DOFs depends on the geometry only, not on the stiffness or the mass, so
+/// one table serves pitch-stiffness and thickness studies. Using a table with an airfoil
+/// of another geometry is an error.
+#[derive(Debug, Default)]
+pub struct AeroTable {
+    inner: Mutex<TableInner>,
+}
+
+#[derive(Debug, Default)]
+struct TableInner {
+    geometry: Option<String>,
+    matrices: HashMap<(u64, u64), DMatrix<Complex64>>,
+    evaluations: usize,
+}
+
+fn geometry_key(airfoil: &Airfoil) -> String {
+    let s = &airfoil.structure;
+    format!(
+        "{:?}|{:?}|{}|{}|{:?}",
+        airfoil.spec.aero,
+        s.kind,
+        s.chord,
+        s.elastic_axis_x,
+        s.mesh.as_ref().map(|m| (m.length, m.elements))
+    )
+}
+
+impl AeroTable {
+    /// An empty table.
+    pub fn new() -> AeroTable {
+        AeroTable::default()
+    }
+
+    /// `Q(k)` in the full-order DOFs at Mach `mach`, computed once per `(M, k)`.
+    pub fn full_matrix(
+        &self,
+        airfoil: &Airfoil,
+        mach: f64,
+        k: f64,
+    ) -> Result<DMatrix<Complex64>, ModelError> {
+        let key = (mach.to_bits(), k.to_bits());
+        let geometry = geometry_key(airfoil);
+        {
+            let mut inner = self.inner.lock().expect("aero table lock");
+            match &inner.geometry {
+                Some(g) if *g != geometry => {
+                    return Err(ModelError::invalid(
+                        "aero",
+                        "an aerodynamic table was reused for a different geometry",
+                    ))
+                }
+                Some(_) => {}
+                None => inner.geometry = Some(geometry),
+            }
+            if let Some(q) = inner.matrices.get(&key) {
+                return Ok(q.clone());
+            }
+        }
+        let q = airfoil.aero.matrix(&airfoil.structure, mach, k)?;
+        let mut inner = self.inner.lock().expect("aero table lock");
+        inner.evaluations += 1;
+        inner.matrices.insert(key, q.clone());
+        Ok(q)
+    }
+
+    /// How many distinct `Q(k)` evaluations the table has made.
+    pub fn evaluations(&self) -> usize {
+        self.inner.lock().expect("aero table lock").evaluations
+    }
+}
+
+/// The linear flutter equations of one airfoil: generalized mass and stiffness, the
+/// structural damping and the projection of `Q`.
+#[derive(Debug, Clone)]
+pub struct FlutterSystem<'a> {
+    /// The airfoil (aerodynamics, structure, basis).
+    pub airfoil: &'a Airfoil,
+    /// Reduced (fictitious-mass basis) or full order.
+    pub order: Order,
+    /// Generalized mass `GM`.
+    pub mass: DMatrix<f64>,
+    /// Generalized stiffness `GK` with the pitch spring `ν·K_α`.
+    pub stiffness: DMatrix<f64>,
+    /// The pitch-spring factor `ν` (1: linear model; `N(A)/K_α` for the DF-LCO).
+    pub pitch_stiffness_factor: f64,
+    /// Hysteretic structural damping `g_s = 2ζ` (V-g convention: `(1 + ig_s)·GK`).
+    pub structural_damping: f64,
+    basis: Option<DMatrix<f64>>,
+}
+
+impl<'a> FlutterSystem<'a> {
+    /// The linear model (pitch spring in place) of `airfoil` in `order`.
+    pub fn new(airfoil: &'a Airfoil, order: Order) -> FlutterSystem<'a> {
+        Self::with_pitch_stiffness_factor(airfoil, order, 1.0)
+    }
+
+    /// The model with the pitch spring `ν·K_α` (`ν = factor`).
+    pub fn with_pitch_stiffness_factor(
+        airfoil: &'a Airfoil,
+        order: Order,
+        factor: f64,
+    ) -> FlutterSystem<'a> {
+        let s = &airfoil.structure;
+        let (mass, stiffness, basis) = match order {
+            Order::Reduced => {
+                let b = &airfoil.basis;
+                let gm = b.generalized_mass(s);
+                let gk = b.generalized_nominal_stiffness(s)
+                    + &b.pitch_row * b.pitch_row.transpose() * (factor * s.pitch_stiffness);
+                (symmetrize(&gm), symmetrize(&gk), Some(b.shapes.clone()))
+            }
+            Order::Full => {
+                let mut k = s.nominal_stiffness.clone();
+                k[(s.pitch_dof, s.pitch_dof)] += factor * s.pitch_stiffness;
+                (s.mass.clone(), k, None)
+            }
+        };
+        FlutterSystem {
+            airfoil,
+            order,
+            mass,
+            stiffness,
+            pitch_stiffness_factor: factor,
+            structural_damping: 2.0 * s.damping_ratio,
+            basis,
+        }
+    }
+
+    /// Number of generalized coordinates.
+    pub fn dofs(&self) -> usize {
+        self.mass.nrows()
+    }
+
+    /// Semichord b, m.
+    pub fn semichord(&self) -> f64 {
+        self.airfoil.aero.semichord()
+    }
+
+    /// Air density ρ, kg/m³.
+    pub fn air_density(&self) -> f64 {
+        self.airfoil.spec.aero.air_density
+    }
+
+    /// Uncoupled pitch frequency ω_α of the nominal model (rad/s): the reference of the
+    /// reduced velocity `U/(bω_α)`.
+    pub fn pitch_frequency(&self) -> f64 {
+        self.airfoil.structure.uncoupled_frequencies().pitch
+    }
+
+    /// `Q̄(k)` in this system's coordinates (from the cached full-order matrix).
+    pub fn aero(
+        &self,
+        table: &AeroTable,
+        mach: f64,
+        k: f64,
+    ) -> Result<DMatrix<Complex64>, ModelError> {
+        let q = table.full_matrix(self.airfoil, mach, k)?;
+        Ok(match &self.basis {
+            Some(phi) => {
+                let phi = phi.map(|v| Complex64::new(v, 0.0));
+                phi.transpose() * q * phi
+            }
+            None => q,
+        })
+    }
+
+    /// In-vacuo natural frequencies (rad/s, ascending) and mass-normalized shapes of
+    /// `(GK, GM)`.
+    pub fn natural_modes(&self) -> Result<crate::structure::Modes, ModelError> {
+        crate::structure::generalized_symmetric_eigen(&self.stiffness, &self.mass)
+    }
+}
+
+fn symmetrize(a: &DMatrix<f64>) -> DMatrix<f64> {
+    (a + a.transpose()) * 0.5
+}
+
+/// `Complex` copy of a real matrix.
+pub(crate) fn complexify(a: &DMatrix<f64>) -> DMatrix<Complex64> {
+    a.map(|v| Complex64::new(v, 0.0))
+}

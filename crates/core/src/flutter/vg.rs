@@ -1,0 +1,467 @@
+//! The V-g (k) method.
+//!
+//! From `[−ω²GM + (1 + ig)GK − qQ̄(k)]x = 0` with `q = ρU²/2` and `U = ωb/k`
+//! (`q = ρω²b²/(2k²)`), dividing by `−ω²`:
+//!
+//! `(GM + ρb²/(2k²)·Q̄(k))·x = Z·GK·x`,  `Z = (1 + ig)/ω²`,
+//!
+//! so for each `k` the eigenvalues of `GK⁻¹(GM + ρb²/(2k²)Q̄(k))` give `ω = 1/√Re Z`,
+//! `g = Im Z/Re Z` (the hysteretic damping the structure would need for neutral harmonic
+//! motion) and `U = ωb/k`. A branch flutters where its `g` rises through the structural
+//! damping actually present, `g_s = 2ζ`.
+//!
+//! Branches are tracked across `k` by eigenvector correlation (MAC) plus continuity of `Z`
+//! (a greedy assignment on `MAC − |ΔZ|/|Z|`), and an interval is subdivided when the
+//! correlation of a low mode drops below a threshold, so close frequencies do not swap
+//! branches. Crossings are refined by Illinois false position in `k`, re-evaluating `Q̄(k)`
+//! at every trial `k` (no interpolation on the grid).
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use super::eigen::{complex_eigen, mac};
+use super::system::{complexify, AeroTable, FlutterSystem};
+use crate::error::ModelError;
+use crate::model::MachSpec;
+
+/// Options of the V-g sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VgOptions {
+    /// Reduced frequencies `k = ωb/U` to sweep (any order, each > 0); `None`: the default
+    /// grid [`default_vg_grid`].
+    pub reduced_frequencies: Option<Vec<f64>>,
+    /// Maximum number of bisections of one grid interval when tracking is uncertain.
+    pub max_subdivisions: usize,
+    /// MAC below which a grid interval is subdivided.
+    pub mac_threshold: f64,
+    /// Relative tolerance on `k` of a refined crossing.
+    pub tolerance: f64,
+}
+
+impl Default for VgOptions {
+    fn default() -> Self {
+        VgOptions {
+            reduced_frequencies: None,
+            max_subdivisions: 4,
+            mac_threshold: 0.8,
+            tolerance: 1e-11,
+        }
+    }
+}
+
+/// The default V-g grid: 81 log-spaced reduced frequencies from 2.0 down to 0.01.
+pub fn default_vg_grid() -> Vec<f64> {
+    log_grid(2.0, 0.01, 81)
+}
+
+/// `count` log-spaced values from `start` to `stop` (inclusive).
+pub fn log_grid(start: f64, stop: f64, count: usize) -> Vec<f64> {
+    if count < 2 {
+        return vec![start];
+    }
+    let (a, b) = (start.ln(), stop.ln());
+    (0..count)
+        .map(|i| (a + (b - a) * i as f64 / (count - 1) as f64).exp())
+        .collect()
+}
+
+/// One point of a V-g branch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VgPoint {
+    /// Reduced frequency `k`.
+    pub reduced_frequency: f64,
+    /// Airspeed `U = ωb/k`, m/s.
+    pub speed: f64,
+    /// Frequency ω, rad/s.
+    pub frequency: f64,
+    /// Frequency ω/2π, Hz.
+    pub frequency_hz: f64,
+    /// Required damping `g = Im Z/Re Z`.
+    pub damping: f64,
+}
+
+/// A branch (a mode followed across `k`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VgBranch {
+    /// Branch index (0-based): the order of the branches at the highest `k` (lowest
+    /// frequency first).
+    pub mode: usize,
+    /// Points with a physical frequency (`Re Z > 0`), in the order of decreasing `k`.
+    pub points: Vec<VgPoint>,
+}
+
+/// A flutter point (or an LCO point of the describing-function method).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlutterPoint {
+    /// Flutter speed, m/s.
+    pub speed: f64,
+    /// Flutter frequency ω, rad/s.
+    pub frequency: f64,
+    /// ω/2π, Hz.
+    pub frequency_hz: f64,
+    /// `k = ωb/U`.
+    pub reduced_frequency: f64,
+    /// `U/(bω_α)`, ω_α the nominal uncoupled pitch frequency.
+    pub reduced_velocity: f64,
+    /// The branch (0-based).
+    pub mode: usize,
+    /// Mach number of the point.
+    pub mach: f64,
+}
+
+/// What the sweep covered.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchRange {
+    /// Smallest and largest reduced frequency swept.
+    pub reduced_frequency: (f64, f64),
+    /// Smallest and largest speed reached by any branch, m/s.
+    pub speed: (f64, f64),
+}
+
+/// Result of a V-g analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VgResult {
+    /// Mach number of the aerodynamics (the matched value when `"matched"`).
+    pub mach: f64,
+    /// Structural damping `g_s = 2ζ` the crossings are taken at.
+    pub structural_damping: f64,
+    /// The branches.
+    pub branches: Vec<VgBranch>,
+    /// Every refined crossing `g = g_s` from below, by increasing speed.
+    pub crossings: Vec<FlutterPoint>,
+    /// The lowest-speed crossing, `None` if no branch crosses in the searched range.
+    pub flutter: Option<FlutterPoint>,
+    /// What was swept.
+    pub searched_range: SearchRange,
+    /// Reduced frequencies actually evaluated on the sweep (grid plus subdivisions).
+    pub sweep_reduced_frequencies: Vec<f64>,
+}
+
+#[derive(Debug, Clone)]
+struct Eig {
+    z: Complex64,
+    x: Vec<Complex64>,
+}
+
+pub(crate) fn invert(a: &DMatrix<f64>, what: &'static str) -> Result<DMatrix<f64>, ModelError> {
+    a.clone()
+        .try_inverse()
+        .filter(|m| m.iter().all(|v| v.is_finite()))
+        .ok_or_else(|| ModelError::Numerical {
+            what,
+            detail: "matrix is singular".into(),
+        })
+}
+
+struct VgSolver<'s, 'a> {
+    system: &'s FlutterSystem<'a>,
+    table: &'s AeroTable,
+    mach: f64,
+    gk_inv: DMatrix<Complex64>,
+    gm: DMatrix<Complex64>,
+    factor: f64,
+}
+
+impl<'s, 'a> VgSolver<'s, 'a> {
+    fn new(
+        system: &'s FlutterSystem<'a>,
+        table: &'s AeroTable,
+        mach: f64,
+    ) -> Result<Self, ModelError> {
+        let gk_inv = complexify(&invert(&system.stiffness, "generalized stiffness")?);
+        let b = system.semichord();
+        Ok(VgSolver {
+            system,
+            table,
+            mach,
+            gk_inv,
+            gm: complexify(&system.mass),
+            factor: 0.5 * system.air_density() * b * b,
+        })
+    }
+
+    fn solve(&self, k: f64) -> Result<Vec<Eig>, ModelError> {
+        let q = self.system.aero(self.table, self.mach, k)?;
+        let a = &self.gm + q * Complex64::new(self.factor / (k * k), 0.0);
+        let e = complex_eigen(&(&self.gk_inv * a))?;
+        Ok(e.values
+            .iter()
+            .enumerate()
+            .map(|(i, &z)| Eig {
+                z,
+                x: e.vectors.column(i).iter().copied().collect(),
+            })
+            .collect())
+    }
+
+    fn point(&self, k: f64, z: Complex64) -> Option<VgPoint> {
+        if z.re.is_nan() || z.re <= 0.0 {
+            return None;
+        }
+        let omega = 1.0 / z.re.sqrt();
+        Some(VgPoint {
+            reduced_frequency: k,
+            speed: omega * self.system.semichord() / k,
+            frequency: omega,
+            frequency_hz: omega / std::f64::consts::TAU,
+            damping: z.im / z.re,
+        })
+    }
+}
+
+fn score(prev: &Eig, new: &Eig) -> f64 {
+    mac(&prev.x, &new.x) - (new.z - prev.z).norm() / prev.z.norm().max(f64::MIN_POSITIVE)
+}
+
+/// Greedy assignment of `new` eigenpairs to `prev` branches; returns the reordered `new`
+/// and the smallest MAC among the first `watched` branches.
+fn assign(prev: &[Eig], new: Vec<Eig>, watched: usize) -> (Vec<Eig>, f64) {
+    let n = prev.len();
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(n * n);
+    for (i, p) in prev.iter().enumerate() {
+        for (j, q) in new.iter().enumerate() {
+            pairs.push((score(p, q), i, j));
+        }
+    }
+    pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut of_branch = vec![usize::MAX; n];
+    let mut used = vec![false; n];
+    for (_, i, j) in pairs {
+        if of_branch[i] == usize::MAX && !used[j] {
+            of_branch[i] = j;
+            used[j] = true;
+        }
+    }
+    let mut min_mac: f64 = 1.0;
+    let mut slots: Vec<Option<Eig>> = new.into_iter().map(Some).collect();
+    let out: Vec<Eig> = of_branch
+        .iter()
+        .enumerate()
+        .map(|(i, &j)| {
+            let e = slots[j].take().expect("assignment is a permutation");
+            if i < watched {
+                min_mac = min_mac.min(mac(&prev[i].x, &e.x));
+            }
+            e
+        })
+        .collect();
+    (out, min_mac)
+}
+
+/// The V-g analysis at a fixed Mach number.
+pub fn vg_at_mach(
+    system: &FlutterSystem,
+    table: &AeroTable,
+    mach: f64,
+    options: &VgOptions,
+) -> Result<VgResult, ModelError> {
+    let mut grid = options
+        .reduced_frequencies
+        .clone()
+        .unwrap_or_else(default_vg_grid);
+    if let Some(bad) = grid.iter().find(|k| !(k.is_finite() && **k > 0.0)) {
+        return Err(ModelError::invalid(
+            "reduced_frequencies",
+            format!("each must be a finite number > 0 for V-g, got {bad}"),
+        ));
+    }
+    grid.sort_by(|a, b| b.total_cmp(a));
+    grid.dedup();
+    if grid.len() < 2 {
+        return Err(ModelError::invalid(
+            "reduced_frequencies",
+            "V-g needs at least 2 distinct reduced frequencies",
+        ));
+    }
+    let solver = VgSolver::new(system, table, mach)?;
+    let n = system.dofs();
+    let watched = n.min(6);
+    // Initial ordering: lowest frequency (largest Re Z) first.
+    let mut first = solver.solve(grid[0])?;
+    first.sort_by(|a, b| b.z.re.total_cmp(&a.z.re));
+    let mut samples: Vec<(f64, Vec<Eig>)> = vec![(grid[0], first)];
+    for &k in &grid[1..] {
+        advance(&solver, &mut samples, k, options, watched, 0)?;
+    }
+    // Branch output.
+    let branches: Vec<VgBranch> = (0..n)
+        .map(|mode| VgBranch {
+            mode,
+            points: samples
+                .iter()
+                .filter_map(|(k, eigs)| solver.point(*k, eigs[mode].z))
+                .collect(),
+        })
+        .collect();
+    // Crossings of g_s from below, refined.
+    let gs = system.structural_damping;
+    let mut crossings = Vec::new();
+    for mode in 0..n {
+        for w in samples.windows(2) {
+            let (ka, ea) = (&w[0].0, &w[0].1[mode]);
+            let (kb, eb) = (&w[1].0, &w[1].1[mode]);
+            let (Some(pa), Some(pb)) = (solver.point(*ka, ea.z), solver.point(*kb, eb.z)) else {
+                continue;
+            };
+            if pa.damping - gs < 0.0 && pb.damping - gs >= 0.0 {
+                let (k, z) = refine_crossing(&solver, (*ka, ea), (*kb, eb), gs, options.tolerance)?;
+                if let Some(p) = solver.point(k, z) {
+                    crossings.push(FlutterPoint {
+                        speed: p.speed,
+                        frequency: p.frequency,
+                        frequency_hz: p.frequency_hz,
+                        reduced_frequency: k,
+                        reduced_velocity: p.speed / (system.semichord() * system.pitch_frequency()),
+                        mode,
+                        mach,
+                    });
+                }
+            }
+        }
+    }
+    crossings.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+    let speeds = branches
+        .iter()
+        .flat_map(|b| b.points.iter().map(|p| p.speed));
+    let (umin, umax) = speeds.fold((f64::INFINITY, 0.0_f64), |(lo, hi), u| {
+        (lo.min(u), hi.max(u))
+    });
+    Ok(VgResult {
+        mach,
+        structural_damping: gs,
+        flutter: crossings.first().copied(),
+        crossings,
+        branches,
+        searched_range: SearchRange {
+            reduced_frequency: (*grid.last().unwrap(), grid[0]),
+            speed: (umin, umax),
+        },
+        sweep_reduced_frequencies: samples.iter().map(|s| s.0).collect(),
+    })
+}
+
+fn advance(
+    solver: &VgSolver,
+    samples: &mut Vec<(f64, Vec<Eig>)>,
+    k: f64,
+    options: &VgOptions,
+    watched: usize,
+    depth: usize,
+) -> Result<(), ModelError> {
+    let (k_prev, prev) = samples.last().expect("first sample");
+    let k_prev = *k_prev;
+    let (ordered, min_mac) = assign(prev, solver.solve(k)?, watched);
+    if min_mac < options.mac_threshold && depth < options.max_subdivisions {
+        let mid = (k_prev * k).sqrt();
+        advance(solver, samples, mid, options, watched, depth + 1)?;
+        advance(solver, samples, k, options, watched, depth + 1)
+    } else {
+        samples.push((k, ordered));
+        Ok(())
+    }
+}
+
+/// Illinois false position on `f(k) = g(k) − g_s` between `a` (f < 0) and `b` (f ≥ 0).
+fn refine_crossing(
+    solver: &VgSolver,
+    a: (f64, &Eig),
+    b: (f64, &Eig),
+    gs: f64,
+    tolerance: f64,
+) -> Result<(f64, Complex64), ModelError> {
+    let (mut ka, mut ea) = (a.0, a.1.clone());
+    let (mut kb, mut eb) = (b.0, b.1.clone());
+    let f = |e: &Eig| e.z.im / e.z.re - gs;
+    let (mut fa, mut fb) = (f(&ea), f(&eb));
+    if fb == 0.0 {
+        return Ok((kb, eb.z));
+    }
+    let mut side = 0;
+    let mut best = (kb, eb.z);
+    for _ in 0..200 {
+        let kc = (ka * fb - kb * fa) / (fb - fa);
+        let kc = if kc > ka.min(kb) && kc < ka.max(kb) {
+            kc
+        } else {
+            0.5 * (ka + kb)
+        };
+        let reference = if (kc - ka).abs() < (kc - kb).abs() {
+            &ea
+        } else {
+            &eb
+        };
+        let eigs = solver.solve(kc)?;
+        let ec = eigs
+            .into_iter()
+            .max_by(|x, y| score(reference, x).total_cmp(&score(reference, y)))
+            .expect("non-empty spectrum");
+        let fc = f(&ec);
+        best = (kc, ec.z);
+        if fc == 0.0 || !fc.is_finite() {
+            break;
+        }
+        if fc.signum() == fb.signum() {
+            kb = kc;
+            fb = fc;
+            eb = ec;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            ka = kc;
+            fa = fc;
+            ea = ec;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+        if (kb - ka).abs() <= tolerance * ka.abs().max(kb.abs()) {
+            break;
+        }
+    }
+    Ok(best)
+}
+
+/// The V-g analysis at the model's Mach number: fixed, or matched (`M = U/a` at the
+/// flutter speed, by fixed-point iteration on the flutter speed from `M = 0`, to
+/// `|ΔM| < 1e-7`; without flutter the result is that of `M = 0`).
+pub fn vg(
+    system: &FlutterSystem,
+    table: &AeroTable,
+    options: &VgOptions,
+) -> Result<VgResult, ModelError> {
+    match system.airfoil.spec.aero.mach {
+        MachSpec::Fixed(m) => vg_at_mach(system, table, m, options),
+        MachSpec::Matched(_) => {
+            let mut mach = 0.0;
+            for _ in 0..30 {
+                let r = vg_at_mach(system, table, mach, options)?;
+                let Some(f) = r.flutter else { return Ok(r) };
+                let next = matched_mach(system, f.speed)?;
+                if (next - mach).abs() < 1e-7 {
+                    return Ok(r);
+                }
+                mach = next;
+            }
+            Err(ModelError::Numerical {
+                what: "matched-point flutter",
+                detail: "Mach iteration did not converge".into(),
+            })
+        }
+    }
+}
+
+pub(crate) fn matched_mach(system: &FlutterSystem, speed: f64) -> Result<f64, ModelError> {
+    let m = system.airfoil.mach_at(speed);
+    if !(0.0..0.95).contains(&m) {
+        return Err(ModelError::invalid(
+            "aero.mach",
+            format!(
+                "matched Mach {m:.3} at {speed:.1} m/s is outside the subsonic range [0, 0.95)"
+            ),
+        ));
+    }
+    Ok(m)
+}
