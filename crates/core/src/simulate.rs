@@ -1,0 +1,371 @@
+//! Time-domain response of the piecewise-linear aeroelastic system with the Verner 6(5)
+//! integrator of `freeplay-ode` and exact switching at α = ±s.
+//!
+//! The state-space system of [`StateSpace`] is copied onto fixed-size stack matrices
+//! (`SMatrix<f64, N, N>`, `N` the next size of a fixed ladder ≥ the state size, padded with
+//! inert zero states), so the integration allocates nothing per step.
+
+use nalgebra::{DVector, SMatrix, SVector};
+use thiserror::Error;
+
+use freeplay_ode::{
+    integrate, Band, BoundGuard, DeadBand, Direction, Event, EventDetector, Linear, OdeError,
+    Options, Sampler, Stats, StopReason,
+};
+
+use crate::statespace::StateSpace;
+
+/// Options of [`simulate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationOptions {
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Output sample interval, s.
+    pub output_interval: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance as a fraction of the initial state's largest component
+    /// (the response is homogeneous in the initial amplitude).
+    pub atol_ratio: f64,
+    /// Divergence bound on |α| (rad): the run stops as divergent beyond it.
+    pub divergence_bound: f64,
+}
+
+impl SimulationOptions {
+    /// Defaults for a run of `duration` seconds with divergence bound `bound` (rad):
+    /// output every 1e-4 s, rtol 1e-8, atol 1e-10 of the initial state.
+    pub fn new(duration: f64, bound: f64) -> Result<SimulationOptions, SimulationError> {
+        let o = SimulationOptions {
+            duration,
+            output_interval: 1e-4,
+            rtol: 1e-8,
+            atol_ratio: 1e-10,
+            divergence_bound: bound,
+        };
+        o.validate()?;
+        Ok(o)
+    }
+
+    /// Check every option.
+    pub fn validate(&self) -> Result<(), SimulationError> {
+        let positive = |field: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(SimulationError::Option {
+                    field,
+                    problem: format!("must be a finite number > 0, got {v}"),
+                })
+            }
+        };
+        positive("duration", self.duration)?;
+        positive("output_interval", self.output_interval)?;
+        positive("rtol", self.rtol)?;
+        positive("atol_ratio", self.atol_ratio)?;
+        positive("divergence_bound", self.divergence_bound)
+    }
+}
+
+/// Errors of a simulation.
+#[derive(Debug, Error)]
+pub enum SimulationError {
+    /// An option is out of range.
+    #[error("{field} {problem}")]
+    Option {
+        /// The option.
+        field: &'static str,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The state is larger than the largest supported fixed size.
+    #[error("state size {size} exceeds the supported maximum {max}")]
+    StateTooLarge {
+        /// State size.
+        size: usize,
+        /// The maximum.
+        max: usize,
+    },
+    /// The integrator failed.
+    #[error("integration failed: {0}")]
+    Integration(#[from] OdeError),
+}
+
+/// One output sample (SI units, radians).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Pitch α.
+    pub alpha: f64,
+    /// Pitch rate α̇.
+    pub alpha_dot: f64,
+    /// Plunge h (positive down).
+    pub h: f64,
+    /// Plunge rate ḣ.
+    pub h_dot: f64,
+    /// Leading-edge displacement (positive down).
+    pub w_le: f64,
+}
+
+/// A located α̇ = 0 crossing: `maximum` when α̇ goes from + to −.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoincarePoint {
+    /// Time, s.
+    pub t: f64,
+    /// Pitch α at the crossing.
+    pub alpha: f64,
+    /// A maximum of α (else a minimum).
+    pub maximum: bool,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// Reached the requested duration.
+    End,
+    /// |α| exceeded the divergence bound.
+    Divergent,
+}
+
+/// The result of [`simulate`].
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    /// How it ended.
+    pub stop: Stop,
+    /// Final time, s.
+    pub final_time: f64,
+    /// Fixed-interval samples from the dense output.
+    pub samples: Vec<Sample>,
+    /// Every α̇ = 0 crossing.
+    pub poincare: Vec<PoincarePoint>,
+    /// Integrator work.
+    pub stats: Stats,
+    /// Final state.
+    pub final_state: DVector<f64>,
+}
+
+/// State sizes with compiled integrators; a system is padded to the next one.
+pub const STATE_SIZES: [usize; 11] = [4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60];
+
+/// Integrate `ss` from `x0` over `options.duration`.
+pub fn simulate(
+    ss: &StateSpace,
+    x0: &DVector<f64>,
+    options: &SimulationOptions,
+) -> Result<Simulation, SimulationError> {
+    options.validate()?;
+    let n = ss.size();
+    macro_rules! dispatch {
+        ($($size:literal),*) => {
+            $(if n <= $size { return run::<$size>(ss, x0, options); })*
+        };
+    }
+    dispatch!(4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60);
+    Err(SimulationError::StateTooLarge {
+        size: n,
+        max: STATE_SIZES[STATE_SIZES.len() - 1],
+    })
+}
+
+fn padded_matrix<const N: usize>(m: &nalgebra::DMatrix<f64>) -> SMatrix<f64, N, N> {
+    let mut out = SMatrix::<f64, N, N>::zeros();
+    out.view_mut((0, 0), (m.nrows(), m.ncols())).copy_from(m);
+    out
+}
+
+fn padded_vector<const N: usize>(v: &DVector<f64>) -> SVector<f64, N> {
+    let mut out = SVector::<f64, N>::zeros();
+    out.rows_mut(0, v.len()).copy_from(v);
+    out
+}
+
+fn run<const N: usize>(
+    ss: &StateSpace,
+    x0: &DVector<f64>,
+    options: &SimulationOptions,
+) -> Result<Simulation, SimulationError> {
+    let n = ss.size();
+    let engaged = padded_matrix::<N>(&ss.a_engaged);
+    let b_upper = padded_vector::<N>(&ss.b_upper);
+    let system = DeadBand {
+        a: [engaged, padded_matrix::<N>(&ss.a_gap), engaged],
+        b: [-b_upper, SVector::zeros(), b_upper],
+        c: padded_vector::<N>(&ss.outputs.alpha),
+        s: ss.gap,
+    };
+    let start = padded_vector::<N>(x0);
+    let rows = [
+        padded_vector::<N>(&ss.outputs.alpha),
+        padded_vector::<N>(&ss.outputs.alpha_dot),
+        padded_vector::<N>(&ss.outputs.h),
+        padded_vector::<N>(&ss.outputs.h_dot),
+        padded_vector::<N>(&ss.outputs.w_le),
+    ];
+    let alpha_row = rows[0];
+    let scale = x0.amax().max(f64::MIN_POSITIVE);
+    let ode_options = Options::new(options.rtol, options.atol_ratio * scale)?;
+    let mut samples = Vec::with_capacity((options.duration / options.output_interval) as usize + 2);
+    let mut poincare = Vec::new();
+    let bound = options.divergence_bound;
+    let outcome = {
+        let observers = (
+            Sampler::new(
+                0.0,
+                options.output_interval,
+                |t: f64, x: &SVector<f64, N>| {
+                    samples.push(Sample {
+                        t,
+                        alpha: rows[0].dot(x),
+                        alpha_dot: rows[1].dot(x),
+                        h: rows[2].dot(x),
+                        h_dot: rows[3].dot(x),
+                        w_le: rows[4].dot(x),
+                    })
+                },
+            ),
+            EventDetector::new(
+                Linear::new(rows[1], 0.0),
+                Direction::Either,
+                |e: &Event<N>| {
+                    poincare.push(PoincarePoint {
+                        t: e.t,
+                        alpha: alpha_row.dot(&e.x),
+                        maximum: e.direction == Direction::Falling,
+                    })
+                },
+            ),
+            BoundGuard::new(move |_t: f64, x: &SVector<f64, N>| bound - alpha_row.dot(x).abs()),
+        );
+        let region = Band::of(alpha_row.dot(&start), ss.gap);
+        integrate(
+            &system,
+            region,
+            0.0,
+            start,
+            options.duration,
+            &ode_options,
+            observers,
+        )?
+    };
+    Ok(Simulation {
+        stop: match outcome.reason {
+            StopReason::End => Stop::End,
+            StopReason::Bound => Stop::Divergent,
+        },
+        final_time: outcome.t,
+        samples,
+        poincare,
+        stats: outcome.stats,
+        final_state: DVector::from_iterator(n, outcome.x.iter().take(n).copied()),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Airfoil, ModelSpec};
+
+    fn seed(kind: &str, ka: u32) -> Airfoil {
+        let text = std::fs::read_to_string(format!(
+            "{}/../../sweeps/models/{kind}-ka{ka}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
+    }
+
+    fn run_case(airfoil: &Airfoil, u: f64, gap: f64, a0: f64, duration: f64) -> Simulation {
+        let rfa = airfoil.fit_rfa(0.0).unwrap();
+        let ss = StateSpace::new(airfoil, &rfa, u, gap).unwrap();
+        let x0 = ss.initial_state(airfoil, a0).unwrap();
+        let bound = 100.0 * gap.max(a0);
+        simulate(&ss, &x0, &SimulationOptions::new(duration, bound).unwrap()).unwrap()
+    }
+
+    /// Linear region exactness on the real system: with s = 0 (linear model) the response
+    /// equals e^{At}x₀ (nalgebra's matrix exponential) to the tolerance scale: 1e-6 of the
+    /// initial amplitude after 0.05 s (about 5 cycles) at rtol 1e-8.
+    #[test]
+    fn linear_response_matches_matrix_exponential() {
+        let airfoil = seed("rigid", 2400);
+        let rfa = airfoil.fit_rfa(0.0).unwrap();
+        let ss = StateSpace::new(&airfoil, &rfa, 150.0, 0.0).unwrap();
+        let a0 = 0.01;
+        let x0 = ss.initial_state(&airfoil, a0).unwrap();
+        let sim = simulate(&ss, &x0, &SimulationOptions::new(0.05, 1.0).unwrap()).unwrap();
+        let exact = (&ss.a_engaged * 0.05).exp() * &x0;
+        let alpha_exact = ss.outputs.alpha.dot(&exact);
+        let alpha = ss.outputs.alpha.dot(&sim.final_state);
+        assert!(
+            (alpha - alpha_exact).abs() < 1e-6 * a0,
+            "{alpha} vs {alpha_exact}"
+        );
+    }
+
+    /// Homogeneity: with no preload, scaling s and α₀ together scales the whole response
+    /// (1e-9 relative: the tolerances scale with the initial state, the step sequence and
+    /// switching times are then identical up to round-off).
+    #[test]
+    fn response_is_homogeneous_in_gap_and_amplitude() {
+        let airfoil = seed("rigid", 2400);
+        let s = 0.5f64.to_radians();
+        let one = run_case(&airfoil, 180.0, s, 2.0 * s, 0.1);
+        let three = run_case(&airfoil, 180.0, 3.0 * s, 6.0 * s, 0.1);
+        assert!(one.stats.switches > 4, "switches {}", one.stats.switches);
+        assert_eq!(one.samples.len(), three.samples.len());
+        let peak = one
+            .samples
+            .iter()
+            .map(|p| p.alpha.abs())
+            .fold(0.0, f64::max);
+        for (a, b) in one.samples.iter().zip(&three.samples) {
+            assert!(
+                (3.0 * a.alpha - b.alpha).abs() < 1e-9 * 3.0 * peak,
+                "t={}",
+                a.t
+            );
+        }
+    }
+
+    /// At U = 0 with zero damping the freeplay system's energy (kinetic + strain of the
+    /// nominal structure + freeplay potential ½K_α(|α| − s)² outside the gap) is conserved
+    /// to 1e-8 relative over 1000 cycles of the lowest mode.
+    #[test]
+    fn energy_is_conserved_in_vacuo() {
+        let text = std::fs::read_to_string(format!(
+            "{}/../../sweeps/models/flexible-ka2400.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+        .replace("\"damping_ratio\": 0.005", "\"damping_ratio\": 0.0");
+        let airfoil = Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap();
+        let rfa = airfoil.fit_rfa(0.0).unwrap();
+        let s = 0.5f64.to_radians();
+        let ss = StateSpace::new(&airfoil, &rfa, 0.0, s).unwrap();
+        let x0 = ss.initial_state(&airfoil, 10.0 * s).unwrap();
+        let n = ss.modes;
+        let st = &airfoil.structure;
+        let gm = airfoil.basis.generalized_mass(st);
+        let gk0 = airfoil.basis.generalized_nominal_stiffness(st);
+        let energy = |x: &DVector<f64>| {
+            let v = x.rows(0, n);
+            let u = x.rows(n, n);
+            let alpha = airfoil.basis.pitch_row.dot(&u);
+            let stretch = (alpha.abs() - s).max(0.0);
+            0.5 * (v.transpose() * &gm * v)[0]
+                + 0.5 * (u.transpose() * &gk0 * u)[0]
+                + 0.5 * st.pitch_stiffness * stretch * stretch
+        };
+        let f_low = airfoil.basis.linear_frequencies(st).unwrap()[0] / std::f64::consts::TAU;
+        let duration = 1000.0 / f_low;
+        let mut options = SimulationOptions::new(duration, 1.0).unwrap();
+        options.rtol = 1e-11;
+        options.atol_ratio = 1e-13;
+        options.output_interval = duration / 10.0;
+        let sim = simulate(&ss, &x0, &options).unwrap();
+        let e0 = energy(&x0);
+        let e1 = energy(&sim.final_state);
+        assert!(sim.stats.switches > 1000, "{}", sim.stats.switches);
+        assert!(((e1 - e0) / e0).abs() < 1e-8, "drift {}", (e1 - e0) / e0);
+    }
+}
