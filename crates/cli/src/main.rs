@@ -34,6 +34,8 @@ enum Command {
     Study(commands::study::Args),
     /// Classify a measured or simulated signal from a CSV file.
     Classify(commands::classify::Args),
+    /// Time response from the seed's initial condition (Verner 6(5), exact switching).
+    Simulate(commands::simulate::Args),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Command::Lco(args) => commands::lco::run(&args),
         Command::Study(args) => commands::study::run(&args),
         Command::Classify(args) => commands::classify::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -368,4 +368,37 @@ mod tests {
         assert!(sim.stats.switches > 1000, "{}", sim.stats.switches);
         assert!(((e1 - e0) / e0).abs() < 1e-8, "drift {}", (e1 - e0) / e0);
     }
+
+    /// PHYSICS.md: above some speed the gap is statically unstable and the rigid section
+    /// settles just outside it at α* = K_α·s/(K_α − q·c²·c_m,α) (c_m,α the steady moment
+    /// slope about the EA, here the DLM's, which the RFA reproduces exactly at k = 0; plunge
+    /// carries no steady aerodynamic moment). The damped response must end there: 1e-6
+    /// relative after 2 s (the slowest mode has decayed by e^{−ζω·2} ≈ 1e-3 of its initial
+    /// amplitude; the residual is well below 1e-6·α*).
+    #[test]
+    fn damped_response_settles_on_the_offset_equilibrium() {
+        let airfoil = seed("rigid", 2400);
+        let s = 0.5f64.to_radians();
+        let cm_alpha = airfoil
+            .aero
+            .section_coefficients(0.0, 0.0)
+            .unwrap()
+            .cm_alpha
+            .re;
+        let c = airfoil.structure.chord;
+        let ka = airfoil.structure.pitch_stiffness;
+        for u in [150.0, 180.0] {
+            let sim = run_case(&airfoil, u, s, s, 3.0);
+            let q = 0.5 * airfoil.spec.aero.air_density * u * u;
+            let expected = ka * s / (ka - q * c * c * cm_alpha);
+            let last = sim.samples.last().unwrap();
+            assert_eq!(sim.stop, Stop::End);
+            assert!(
+                (last.alpha - expected).abs() < 1e-6 * expected,
+                "U {u}: {} vs {expected}",
+                last.alpha
+            );
+            assert!(last.alpha_dot.abs() < 1e-6 * expected);
+        }
+    }
 }

@@ -5,4 +5,5 @@ pub mod classify;
 pub mod flutter;
 pub mod lco;
 pub mod modes;
+pub mod simulate;
 pub mod study;
