@@ -20,6 +20,7 @@ pub mod error;
 pub mod flutter;
 pub mod freeplay;
 pub mod model;
+pub mod response;
 pub mod simulate;
 pub mod statespace;
 pub mod structure;
