@@ -119,22 +119,39 @@ pub fn respond(
     a0_ratio: f64,
     options: &ResponseOptions,
 ) -> Result<Response, SimulationError> {
-    options.validate().map_err(|e| SimulationError::Option {
-        field: "response",
-        problem: e.to_string(),
-    })?;
-    let reference = if ss.gap > 0.0 {
-        ss.gap
-    } else {
-        1f64.to_radians()
-    };
-    let alpha0 = a0_ratio * reference;
+    let reference = reference_angle(ss);
     let x0 = ss
-        .initial_state(airfoil, alpha0)
+        .initial_state(airfoil, a0_ratio * reference)
         .map_err(|e| SimulationError::Option {
             field: "initial_state",
             problem: e.to_string(),
         })?;
+    respond_from(ss, &x0, a0_ratio * reference, options)
+}
+
+/// The angle amplitudes are divided by: the half-gap s, or 1° for a linear model.
+pub fn reference_angle(ss: &StateSpace) -> f64 {
+    if ss.gap > 0.0 {
+        ss.gap
+    } else {
+        1f64.to_radians()
+    }
+}
+
+/// Simulate `ss` from the state `x0` (e.g. the previous speed's final state, to follow a
+/// branch in a bifurcation diagram) and classify. `alpha0` (rad) sets the divergence bound
+/// with the reference angle: `divergence_ratio · max(reference, alpha0)`.
+pub fn respond_from(
+    ss: &StateSpace,
+    x0: &nalgebra::DVector<f64>,
+    alpha0: f64,
+    options: &ResponseOptions,
+) -> Result<Response, SimulationError> {
+    options.validate().map_err(|e| SimulationError::Option {
+        field: "response",
+        problem: e.to_string(),
+    })?;
+    let reference = reference_angle(ss);
     let mut sim_options = SimulationOptions::new(
         options.duration,
         options.divergence_ratio * reference.max(alpha0),
