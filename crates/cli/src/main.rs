@@ -36,6 +36,8 @@ enum Command {
     Classify(commands::classify::Args),
     /// Time response from the seed's initial condition (Verner 6(5), exact switching).
     Simulate(commands::simulate::Args),
+    /// Parallel parameter sweep (stability map or bifurcation diagram) into Parquet.
+    Sweep(commands::sweep::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +50,7 @@ fn main() -> ExitCode {
         Command::Study(args) => commands::study::run(&args),
         Command::Classify(args) => commands::classify::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Sweep(args) => commands::sweep::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

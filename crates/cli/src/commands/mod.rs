@@ -7,3 +7,4 @@ pub mod lco;
 pub mod modes;
 pub mod simulate;
 pub mod study;
+pub mod sweep;
