@@ -40,6 +40,20 @@ impl Airfoil {
         })
     }
 
+    /// The same airfoil with a complete basis (every DOF kept: the full-order model, no
+    /// modal truncation), for validation of the reduced model (seed Fig. 8).
+    pub fn full_order(&self) -> Result<Airfoil, ModelError> {
+        let basis = FictitiousMassBasis::new(
+            &self.structure,
+            self.structure.dofs(),
+            self.spec.reduction.fictitious_inertia_ratio,
+        )?;
+        Ok(Airfoil {
+            basis,
+            ..self.clone()
+        })
+    }
+
     /// The Mach number at airspeed `speed` (m/s): the fixed value, or `U/a` when matched.
     pub fn mach_at(&self, speed: f64) -> f64 {
         match self.spec.aero.mach {

@@ -402,3 +402,112 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod validation {
+    use super::*;
+    use crate::{Airfoil, ModelSpec};
+
+    fn seed(kind: &str, ka: u32) -> Airfoil {
+        let text = std::fs::read_to_string(format!(
+            "{}/../../sweeps/models/{kind}-ka{ka}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
+    }
+
+    /// Seed Fig. 8: free (in vacuo) response of the fictitious-mass model against the full
+    /// 18-DOF model, linear (s = 0) and α₀/s = 10, from the same physical initial condition,
+    /// leading-edge displacement over 20 ms (≈ 3 cycles of the lowest mode). Linear: the
+    /// 4-mode model is within 1 % of the peak (measured 0.45 %). With the freeplay every
+    /// impact on the spring excites modes the 4-mode basis drops: measured 3.4 % with 4
+    /// modes, required < 5 %, and the difference must shrink as modes are added (6, 8):
+    /// a convergence study towards the full model.
+    #[test]
+    fn fictitious_mass_model_matches_full_model_in_vacuo() {
+        let reduced = seed("flexible", 2400);
+        let full = reduced.full_order().unwrap();
+        let rfa = reduced.fit_rfa(0.0).unwrap();
+        let s = 0.5f64.to_radians();
+        let history = |airfoil: &Airfoil, gap: f64| {
+            let ss = StateSpace::new(airfoil, &rfa, 0.0, gap).unwrap();
+            let x0 = ss.initial_state(airfoil, 10.0 * s).unwrap();
+            let mut options = SimulationOptions::new(0.02, 1.0).unwrap();
+            options.rtol = 1e-10;
+            simulate(&ss, &x0, &options).unwrap().samples
+        };
+        let with_modes = |modes: usize| {
+            let mut spec = reduced.spec.clone();
+            spec.reduction.modes = modes;
+            Airfoil::new(&spec).unwrap()
+        };
+        for (gap, tolerance) in [(0.0, 0.01), (s, 0.05)] {
+            let reference = history(&full, gap);
+            let peak = reference.iter().map(|p| p.w_le.abs()).fold(0.0, f64::max);
+            let mut previous = f64::INFINITY;
+            for modes in [4, 6, 8] {
+                let h = history(&with_modes(modes), gap);
+                let worst = h
+                    .iter()
+                    .zip(&reference)
+                    .map(|(a, b)| (a.w_le - b.w_le).abs())
+                    .fold(0.0, f64::max)
+                    / peak;
+                eprintln!("gap {gap}, {modes} modes: max |Δw_le| / peak = {worst:.3e}");
+                if modes == 4 {
+                    assert!(worst < tolerance, "gap {gap}: {worst}");
+                }
+                assert!(
+                    worst < previous,
+                    "gap {gap}, {modes} modes: {worst} ≥ {previous}"
+                );
+                previous = worst;
+            }
+        }
+    }
+
+    /// Linear sanity: below the state-space flutter speed the linear model decays; 5 %
+    /// above it grows at the rate of the unstable eigenvalue (the envelope's log slope over
+    /// the last 0.2 s, where that mode dominates, within 3 % of Re λ).
+    #[test]
+    fn linear_model_decays_below_and_grows_above_flutter() {
+        let airfoil = seed("rigid", 2400);
+        let rfa = airfoil.fit_rfa(0.0).unwrap();
+        let uf = StateSpace::flutter_speed(&airfoil, &rfa, 400.0, 80)
+            .unwrap()
+            .unwrap();
+        eprintln!("rigid K_α = 2400 state-space flutter speed {uf:.3} m/s");
+        let a0 = 1e-3;
+        let peaks = |u: f64, duration: f64| {
+            let ss = StateSpace::new(&airfoil, &rfa, u, 0.0).unwrap();
+            let x0 = ss.initial_state(&airfoil, a0).unwrap();
+            let sim = simulate(&ss, &x0, &SimulationOptions::new(duration, 1e6).unwrap()).unwrap();
+            let growth = ss
+                .linear_eigenvalues()
+                .iter()
+                .map(|l| l.re)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let maxima: Vec<(f64, f64)> = sim
+                .poincare
+                .iter()
+                .filter(|p| p.maximum)
+                .map(|p| (p.t, p.alpha.abs()))
+                .collect();
+            (maxima, growth)
+        };
+        let (below, g_below) = peaks(0.95 * uf, 1.0);
+        assert!(g_below < 0.0);
+        assert!(below.last().unwrap().1 < 0.5 * below[0].1.max(a0));
+        let (above, g_above) = peaks(1.05 * uf, 0.6);
+        assert!(g_above > 0.0);
+        let tail: Vec<_> = above.iter().filter(|p| p.0 > 0.4).collect();
+        let (first, last) = (tail[0], tail[tail.len() - 1]);
+        let rate = (last.1 / first.1).ln() / (last.0 - first.0);
+        eprintln!("growth: envelope {rate:.3} 1/s, eigenvalue {g_above:.3} 1/s");
+        assert!(
+            (rate - g_above).abs() < 0.03 * g_above,
+            "{rate} vs {g_above}"
+        );
+    }
+}

@@ -195,6 +195,47 @@ impl StateSpace {
         }
     }
 
+    /// The flutter speed of the linear state-space system: the lowest speed in
+    /// `(0, max_speed]` where an eigenvalue of `A` (pitch spring engaged) crosses into the
+    /// right half plane, located by a scan of `steps` speeds and bisection to `1e-6` m/s.
+    /// `None` if the system is stable up to `max_speed`.
+    pub fn flutter_speed(
+        airfoil: &Airfoil,
+        rfa: &RationalApproximation,
+        max_speed: f64,
+        steps: usize,
+    ) -> Result<Option<f64>, ModelError> {
+        let growth = |u: f64| -> Result<f64, ModelError> {
+            let ss = StateSpace::new(airfoil, rfa, u, 0.0)?;
+            Ok(ss
+                .linear_eigenvalues()
+                .iter()
+                .map(|l| l.re)
+                .fold(f64::NEG_INFINITY, f64::max))
+        };
+        let mut previous = max_speed / steps as f64;
+        if growth(previous)? > 0.0 {
+            return Ok(Some(previous));
+        }
+        for i in 2..=steps {
+            let u = max_speed * i as f64 / steps as f64;
+            if growth(u)? > 0.0 {
+                let (mut lo, mut hi) = (previous, u);
+                while hi - lo > 1e-6 {
+                    let mid = 0.5 * (lo + hi);
+                    if growth(mid)? > 0.0 {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                return Ok(Some(0.5 * (lo + hi)));
+            }
+            previous = u;
+        }
+        Ok(None)
+    }
+
     /// Eigenvalues (1/s) of the linear system (pitch spring engaged, no gap).
     pub fn linear_eigenvalues(&self) -> Vec<num_complex::Complex64> {
         self.a_engaged
