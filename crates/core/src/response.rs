@@ -158,7 +158,7 @@ pub fn respond_from(
     )?;
     sim_options.rtol = options.rtol;
     sim_options.output_interval = options.output_interval;
-    let simulation = simulate(ss, &x0, &sim_options)?;
+    let simulation = simulate(ss, x0, &sim_options)?;
     let after: Vec<_> = simulation
         .samples
         .iter()
