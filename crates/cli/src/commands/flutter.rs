@@ -1,12 +1,343 @@
-//! `freeplay flutter` (being built).
+//! `freeplay flutter MODEL.json [--method vg|pk] [--order reduced|full] [--json]`: linear
+//! flutter (V-g or p-k) and static divergence.
+
+use std::f64::consts::TAU;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
+use freeplay_core::flutter::{
+    default_vg_grid, divergence, pk, vg, AeroTable, Divergence, FlutterPoint, FlutterSystem, Order,
+    PkDamping, PkOptions, VgOptions,
+};
+use freeplay_core::{Airfoil, ModelError, ModelSpec};
+use serde_json::{json, Value};
+
+use crate::input::{parse_list, read_model, InputError};
+
+/// Flutter method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    /// The k method: eigenvalues Z = (1 + ig)/ω² over a reduced-frequency grid.
+    Vg,
+    /// The p-k method: roots p at each speed with k iterated per mode.
+    Pk,
+}
+
+/// Structural model of the flutter equations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OrderArg {
+    /// The fictitious-mass basis (reduction.modes modes) with the pitch spring restored.
+    Reduced,
+    /// The full-order finite-element model.
+    Full,
+}
+
+impl From<OrderArg> for Order {
+    fn from(o: OrderArg) -> Order {
+        match o {
+            OrderArg::Reduced => Order::Reduced,
+            OrderArg::Full => Order::Full,
+        }
+    }
+}
+
+/// Structural damping model of the p-k method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum DampingArg {
+    /// (1 + i·2ζ)·K, as in the V-g method (both methods then give the same flutter point).
+    Hysteretic,
+    /// Modal viscous damping ζ in every linear mode (seed eq. 16).
+    Viscous,
+}
 
 /// Arguments of `freeplay flutter`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The model file (JSON).
+    pub model: PathBuf,
+    /// V-g (k method) or p-k.
+    #[arg(long, value_enum, default_value = "vg")]
+    pub method: Method,
+    /// Reduced (fictitious-mass basis) or full-order structural model.
+    #[arg(long, value_enum, default_value = "reduced")]
+    pub order: OrderArg,
+    /// V-g: reduced frequencies k = ωb/U to sweep, comma separated, each > 0.
+    /// Default: 81 log-spaced values from 2 down to 0.01.
+    #[arg(long)]
+    pub reduced_frequencies: Option<String>,
+    /// p-k: airspeeds START:STOP:COUNT (m/s, 0 < START < STOP, COUNT >= 2).
+    /// Default: 50 equal steps up to U/(bω_α) = 8.
+    #[arg(long, value_name = "START:STOP:COUNT")]
+    pub speeds: Option<String>,
+    /// p-k: structural damping model.
+    #[arg(long, value_enum, default_value = "hysteretic")]
+    pub damping: DampingArg,
+    /// Print one JSON object on stdout instead of tables. Mode numbers are 1-based.
+    #[arg(long)]
+    pub json: bool,
+}
 
-/// Not built yet.
-pub fn run(_args: &Args) -> Result<()> {
-    anyhow::bail!("freeplay flutter is not built yet")
+/// A model error as an exit-2 input error when it is about the input.
+pub fn model_error(path: &Path, e: ModelError) -> anyhow::Error {
+    match e {
+        ModelError::Numerical { .. } => anyhow::Error::new(e),
+        other => InputError(format!("{}: {other}", path.display())).into(),
+    }
+}
+
+/// Build the airfoil of a validated spec, errors naming the file.
+pub fn airfoil(path: &Path, spec: &ModelSpec) -> Result<Airfoil> {
+    Airfoil::new(spec).map_err(|e| model_error(path, e))
+}
+
+/// `START:STOP:COUNT` of option `name`.
+pub fn parse_range(name: &str, text: &str) -> Result<(f64, f64, usize), InputError> {
+    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+    let bad = || InputError(format!("{name}: expected START:STOP:COUNT, got `{text}`"));
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let start: f64 = parts[0].parse().map_err(|_| bad())?;
+    let stop: f64 = parts[1].parse().map_err(|_| bad())?;
+    let count: usize = parts[2].parse().map_err(|_| bad())?;
+    if !(start.is_finite() && stop.is_finite()) {
+        return Err(bad());
+    }
+    if count == 0 {
+        return Err(InputError(format!("{name}: COUNT must be >= 1, got 0")));
+    }
+    Ok((start, stop, count))
+}
+
+/// JSON of a flutter point (mode 1-based).
+pub fn flutter_json(f: &FlutterPoint) -> Value {
+    json!({
+        "speed": f.speed,
+        "frequency_hz": f.frequency_hz,
+        "reduced_frequency": f.reduced_frequency,
+        "reduced_velocity": f.reduced_velocity,
+        "mode": f.mode + 1,
+        "mach": f.mach,
+    })
+}
+
+/// JSON of a divergence point.
+pub fn divergence_json(d: &Divergence) -> Value {
+    json!({
+        "speed": d.speed,
+        "dynamic_pressure": d.dynamic_pressure,
+        "reduced_velocity": d.reduced_velocity,
+        "mach": d.mach,
+    })
+}
+
+/// One line describing a flutter point.
+pub fn flutter_text(f: Option<&FlutterPoint>) -> String {
+    match f {
+        Some(f) => format!(
+            "U = {:.4} m/s, f = {:.4} Hz, k = {:.5}, U/(bω_α) = {:.4}, mode {}, M = {:.4}",
+            f.speed,
+            f.frequency_hz,
+            f.reduced_frequency,
+            f.reduced_velocity,
+            f.mode + 1,
+            f.mach
+        ),
+        None => "none in the searched range".into(),
+    }
+}
+
+/// Run the flutter analysis and print it.
+pub fn run(args: &Args) -> Result<()> {
+    let spec = read_model(&args.model)?;
+    let vg_options = VgOptions {
+        reduced_frequencies: match &args.reduced_frequencies {
+            Some(text) => {
+                let ks = parse_list("--reduced-frequencies", text)?;
+                if let Some(bad) = ks.iter().find(|k| **k <= 0.0) {
+                    return Err(InputError(format!(
+                        "--reduced-frequencies: each value must be > 0, got {bad}"
+                    ))
+                    .into());
+                }
+                if ks.len() < 2 {
+                    return Err(
+                        InputError("--reduced-frequencies: give at least 2 values".into()).into(),
+                    );
+                }
+                Some(ks)
+            }
+            None => None,
+        },
+        ..VgOptions::default()
+    };
+    let mut pk_options = PkOptions {
+        damping: match args.damping {
+            DampingArg::Hysteretic => PkDamping::Hysteretic,
+            DampingArg::Viscous => PkDamping::Viscous,
+        },
+        ..PkOptions::default()
+    };
+    if let Some(text) = &args.speeds {
+        let (start, stop, count) = parse_range("--speeds", text)?;
+        if !(start > 0.0 && stop > start && count >= 2) {
+            return Err(InputError(format!(
+                "--speeds: need 0 < START < STOP and COUNT >= 2, got `{text}`"
+            ))
+            .into());
+        }
+        pk_options.speeds = Some(freeplay_core::flutter::linear_values(start, stop, count));
+    }
+    if args.method == Method::Vg && args.speeds.is_some() {
+        return Err(InputError("--speeds applies to --method pk only".into()).into());
+    }
+    if args.method == Method::Pk && args.reduced_frequencies.is_some() {
+        return Err(InputError("--reduced-frequencies applies to --method vg only".into()).into());
+    }
+    let airfoil = airfoil(&args.model, &spec)?;
+    let system = FlutterSystem::new(&airfoil, args.order.into());
+    let table = AeroTable::new();
+    let div = divergence(&system, &table).map_err(|e| model_error(&args.model, e))?;
+    let b = system.semichord();
+    let omega_alpha = system.pitch_frequency();
+    let (method, flutter, mach, branches, searched, searched_text, text_branches) = match args
+        .method
+    {
+        Method::Vg => {
+            let r = vg(&system, &table, &vg_options).map_err(|e| model_error(&args.model, e))?;
+            let branches: Vec<Value> = r
+                .branches
+                .iter()
+                .map(|br| {
+                    json!({
+                        "mode": br.mode + 1,
+                        "points": br.points.iter().map(|p| json!({
+                            "speed": p.speed,
+                            "frequency_hz": p.frequency_hz,
+                            "damping": p.damping,
+                            "reduced_frequency": p.reduced_frequency,
+                        })).collect::<Vec<_>>(),
+                    })
+                })
+                .collect();
+            let (k0, k1) = r.searched_range.reduced_frequency;
+            let (u0, u1) = r.searched_range.speed;
+            let searched = json!({
+                "reduced_frequency": [k0, k1],
+                "speed": [u0, u1],
+                "reduced_frequencies": r.sweep_reduced_frequencies.len(),
+                "note": "V-g sweep over k; branches reach the speeds given",
+            });
+            let rows: Vec<(usize, Vec<[f64; 4]>)> = r
+                .branches
+                .iter()
+                .map(|br| {
+                    (
+                        br.mode,
+                        br.points
+                            .iter()
+                            .map(|p| [p.reduced_frequency, p.speed, p.frequency_hz, p.damping])
+                            .collect(),
+                    )
+                })
+                .collect();
+            let text = format!(
+                "k from {k1} down to {k0} ({} values); branch speeds {u0:.4} to {u1:.4} m/s",
+                r.sweep_reduced_frequencies.len()
+            );
+            ("vg", r.flutter, r.mach, branches, searched, text, rows)
+        }
+        Method::Pk => {
+            let r = pk(&system, &table, &pk_options).map_err(|e| model_error(&args.model, e))?;
+            let branches: Vec<Value> = r
+                .branches
+                .iter()
+                .map(|br| {
+                    json!({
+                        "mode": br.mode + 1,
+                        "points": br.points.iter().map(|p| json!({
+                            "speed": p.speed,
+                            "frequency_hz": p.frequency_hz,
+                            "damping": p.damping,
+                            "reduced_frequency": p.reduced_frequency,
+                            "converged": p.converged,
+                        })).collect::<Vec<_>>(),
+                    })
+                })
+                .collect();
+            let searched = json!({
+                "speed": [r.speed_range.0, r.speed_range.1],
+                "speeds": r.branches.first().map_or(0, |br| br.points.len()),
+                "damping_model": format!("{:?}", r.damping_model).to_lowercase(),
+                "note": "p-k sweep over speed; damping is 2 Re(p)/|p|",
+            });
+            let rows = r
+                .branches
+                .iter()
+                .map(|br| {
+                    (
+                        br.mode,
+                        br.points
+                            .iter()
+                            .map(|p| [p.reduced_frequency, p.speed, p.frequency_hz, p.damping])
+                            .collect(),
+                    )
+                })
+                .collect();
+            let text = format!(
+                "speeds {:.4} to {:.4} m/s; damping 2 Re(p)/|p|, {:?} structural damping",
+                r.speed_range.0, r.speed_range.1, r.damping_model
+            );
+            ("pk", r.flutter, r.mach, branches, searched, text, rows)
+        }
+    };
+    if args.json {
+        let out = json!({
+            "method": method,
+            "flutter": flutter.as_ref().map(flutter_json),
+            "divergence": div.as_ref().map(divergence_json),
+            "mach": mach,
+            "order": match args.order { OrderArg::Reduced => "reduced", OrderArg::Full => "full" },
+            "structural_damping": system.structural_damping,
+            "semichord": b,
+            "pitch_frequency_hz": omega_alpha / TAU,
+            "branches": branches,
+            "searched_range": searched,
+        });
+        println!("{}", serde_json::to_string(&out)?);
+        return Ok(());
+    }
+    println!(
+        "model {} ({:?}, {} coordinates, {:?} order), method {method}, Mach {mach:.4}, g_s = {}",
+        args.model.display(),
+        airfoil.structure.kind,
+        system.dofs(),
+        system.order,
+        system.structural_damping
+    );
+    println!("flutter:    {}", flutter_text(flutter.as_ref()));
+    match &div {
+        Some(d) => println!(
+            "divergence: U = {:.4} m/s, q = {:.1} Pa, U/(bω_α) = {:.4}",
+            d.speed, d.dynamic_pressure, d.reduced_velocity
+        ),
+        None => println!("divergence: none"),
+    }
+    println!("searched:   {searched_text}");
+    if args.method == Method::Vg && vg_options.reduced_frequencies.is_none() {
+        println!(
+            "            (default k grid: {} points, log spaced)",
+            default_vg_grid().len()
+        );
+    }
+    println!(
+        "{:>4}  {:>9}  {:>11}  {:>11}  {:>11}",
+        "mode", "k", "U (m/s)", "f (Hz)", "damping"
+    );
+    for (mode, rows) in text_branches {
+        for [k, u, f, g] in rows {
+            println!("{:>4}  {k:>9.5}  {u:>11.4}  {f:>11.4}  {g:>11.5}", mode + 1);
+        }
+    }
+    Ok(())
 }

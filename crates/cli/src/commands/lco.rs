@@ -1,12 +1,122 @@
-//! `freeplay lco` (being built).
+//! `freeplay lco MODEL.json --amplitude-ratios 1.2,1.5,2,2.5,3,5,10 [--json]`:
+//! describing-function limit cycles (seed §2.1, Figs. 6–7).
+
+use std::path::PathBuf;
 
 use anyhow::Result;
+use freeplay_core::flutter::{
+    describing_function_lco, vg, AeroTable, FlutterSystem, LcoOptions, VgOptions,
+};
+use serde_json::json;
+
+use super::flutter::{airfoil, flutter_text, model_error, OrderArg};
+use crate::input::{parse_list, read_model, InputError};
 
 /// Arguments of `freeplay lco`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The model file (JSON); it must have a "freeplay".
+    pub model: PathBuf,
+    /// Pitch amplitudes as ratios A/s to the freeplay half-gap, comma separated, each > 1.
+    #[arg(long, default_value = "1.2,1.5,2,2.5,3,5,10")]
+    pub amplitude_ratios: String,
+    /// Reduced (fictitious-mass basis) or full-order structural model.
+    #[arg(long, value_enum, default_value = "reduced")]
+    pub order: OrderArg,
+    /// Do not refine the minimum LCO speed between the grid amplitudes.
+    #[arg(long)]
+    pub no_refine: bool,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
 
-/// Not built yet.
-pub fn run(_args: &Args) -> Result<()> {
-    anyhow::bail!("freeplay lco is not built yet")
+/// For each amplitude, the linear flutter point of the model with the pitch spring
+/// N(A)·K_α: the LCO speed and frequency; stable where the speed grows with amplitude.
+pub fn run(args: &Args) -> Result<()> {
+    let spec = read_model(&args.model)?;
+    let Some(freeplay) = spec.freeplay.clone() else {
+        return Err(InputError(format!(
+            "{}: the model has no \"freeplay\" (add e.g. \"freeplay\": {{\"gap_deg\": 0.5}})",
+            args.model.display()
+        ))
+        .into());
+    };
+    let ratios = parse_list("--amplitude-ratios", &args.amplitude_ratios)?;
+    if let Some(bad) = ratios.iter().find(|r| **r <= 1.0) {
+        return Err(InputError(format!(
+            "--amplitude-ratios: each value must be > 1 (A/s <= 1 stays inside the gap), got {bad}"
+        ))
+        .into());
+    }
+    let airfoil = airfoil(&args.model, &spec)?;
+    let table = AeroTable::new();
+    let options = LcoOptions {
+        vg: VgOptions::default(),
+        order: args.order.into(),
+        refine_minimum: !args.no_refine,
+    };
+    let r = describing_function_lco(&airfoil, &table, &ratios, &options)
+        .map_err(|e| model_error(&args.model, e))?;
+    let linear = vg(
+        &FlutterSystem::new(&airfoil, options.order),
+        &table,
+        &options.vg,
+    )
+    .map_err(|e| model_error(&args.model, e))?
+    .flutter;
+    let minimum_speed = r.minimum.and_then(|m| m.flutter).map(|f| f.speed);
+    if args.json {
+        let out = json!({
+            "points": r.points.iter().map(|p| json!({
+                "amplitude_ratio": p.amplitude_ratio,
+                "stiffness_ratio": p.stiffness_ratio,
+                "speed": p.flutter.map(|f| f.speed),
+                "frequency_hz": p.flutter.map(|f| f.frequency_hz),
+                "reduced_frequency": p.flutter.map(|f| f.reduced_frequency),
+                "mode": p.flutter.map(|f| f.mode + 1),
+                "stable": p.stable,
+            })).collect::<Vec<_>>(),
+            "minimum_speed": minimum_speed,
+            "minimum": r.minimum.map(|m| json!({
+                "amplitude_ratio": m.amplitude_ratio,
+                "stiffness_ratio": m.stiffness_ratio,
+                "speed": m.flutter.map(|f| f.speed),
+                "frequency_hz": m.flutter.map(|f| f.frequency_hz),
+            })),
+            "linear_flutter_speed": linear.map(|f| f.speed),
+            "gap_deg": freeplay.gap_deg,
+        });
+        println!("{}", serde_json::to_string(&out)?);
+        return Ok(());
+    }
+    println!(
+        "model {}: describing-function LCOs (freeplay half-gap {}°); amplitudes A/s",
+        args.model.display(),
+        freeplay.gap_deg
+    );
+    println!("linear flutter: {}", flutter_text(linear.as_ref()));
+    println!(
+        "{:>10}  {:>8}  {:>11}  {:>11}  {:>8}",
+        "A/s", "N/K_α", "U (m/s)", "f (Hz)", "stable"
+    );
+    for p in &r.points {
+        let (u, f) = p.flutter.map_or(("—".to_string(), "—".to_string()), |f| {
+            (format!("{:.4}", f.speed), format!("{:.4}", f.frequency_hz))
+        });
+        let stable = p.stable.map_or("—", |s| if s { "yes" } else { "no" });
+        println!(
+            "{:>10.4}  {:>8.4}  {u:>11}  {f:>11}  {stable:>8}",
+            p.amplitude_ratio, p.stiffness_ratio
+        );
+    }
+    match r.minimum {
+        Some(m) => println!(
+            "minimum LCO speed: {} at A/s = {:.4}",
+            flutter_text(m.flutter.as_ref()),
+            m.amplitude_ratio
+        ),
+        None => println!("minimum LCO speed: no LCO in the searched range"),
+    }
+    Ok(())
 }

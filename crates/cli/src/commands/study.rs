@@ -1,12 +1,125 @@
-//! `freeplay study` (being built).
+//! `freeplay study MODEL.json --pitch-stiffness 200:4000:20 | --thickness 0.001:0.004:7
+//! [--json]`: natural frequencies and flutter/divergence speeds against a parameter (seed
+//! Figs. 3–5).
+
+use std::path::PathBuf;
 
 use anyhow::Result;
+use freeplay_core::flutter::{
+    linear_values, parameter_study, AeroTable, StudyParameter, VgOptions,
+};
+use serde_json::json;
+
+use super::flutter::{divergence_json, flutter_json, model_error, parse_range, OrderArg};
+use crate::input::{read_model, InputError};
 
 /// Arguments of `freeplay study`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+#[command(group(clap::ArgGroup::new("parameter").required(true).args(["pitch_stiffness", "thickness"])))]
+pub struct Args {
+    /// The model file (JSON): a "flexible" or "rigid" strip.
+    pub model: PathBuf,
+    /// Pitch stiffness K_α values START:STOP:COUNT, N·m/rad (equally spaced, inclusive).
+    #[arg(long, value_name = "START:STOP:COUNT")]
+    pub pitch_stiffness: Option<String>,
+    /// Plate thickness values START:STOP:COUNT, m (equally spaced, inclusive).
+    #[arg(long, value_name = "START:STOP:COUNT")]
+    pub thickness: Option<String>,
+    /// Reduced (fictitious-mass basis) or full-order structural model.
+    #[arg(long, value_enum, default_value = "reduced")]
+    pub order: OrderArg,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
 
-/// Not built yet.
-pub fn run(_args: &Args) -> Result<()> {
-    anyhow::bail!("freeplay study is not built yet")
+/// Run the study and print it.
+pub fn run(args: &Args) -> Result<()> {
+    let spec = read_model(&args.model)?;
+    let (parameter, option, text, unit) = match (&args.pitch_stiffness, &args.thickness) {
+        (Some(t), None) => (
+            StudyParameter::PitchStiffness,
+            "--pitch-stiffness",
+            t,
+            "N·m/rad",
+        ),
+        (None, Some(t)) => (StudyParameter::Thickness, "--thickness", t, "m"),
+        _ => {
+            return Err(
+                InputError("give exactly one of --pitch-stiffness, --thickness".into()).into(),
+            )
+        }
+    };
+    let (start, stop, count) = parse_range(option, text)?;
+    if !(start > 0.0 && stop > 0.0) {
+        return Err(InputError(format!(
+            "{option}: START and STOP must be > 0, got `{text}`"
+        ))
+        .into());
+    }
+    let values = linear_values(start, stop, count);
+    // Validate every value up front so a bad one is an input error naming the option.
+    for &v in &values {
+        freeplay_core::flutter::with_parameter(&spec, parameter, v)
+            .map_err(|e| InputError(format!("{option} value {v}: {e}")))?;
+    }
+    let table = AeroTable::new();
+    let points = parameter_study(
+        &spec,
+        parameter,
+        &values,
+        &table,
+        args.order.into(),
+        &VgOptions::default(),
+    )
+    .map_err(|e| model_error(&args.model, e))?;
+    let name = match parameter {
+        StudyParameter::PitchStiffness => "pitch_stiffness",
+        StudyParameter::Thickness => "thickness",
+    };
+    if args.json {
+        let out = json!({
+            "parameter": name,
+            "field": parameter.field(),
+            "unit": unit,
+            "points": points.iter().map(|p| json!({
+                "value": p.value,
+                "natural_frequencies_hz": p.natural_frequencies_hz,
+                "frequency_ratio": p.frequency_ratio,
+                "flutter": p.flutter.as_ref().map(flutter_json),
+                "divergence": p.divergence.as_ref().map(divergence_json),
+            })).collect::<Vec<_>>(),
+        });
+        println!("{}", serde_json::to_string(&out)?);
+        return Ok(());
+    }
+    println!(
+        "model {}: study of {} ({unit}); V-g flutter (k from 2 to 0.01), static divergence",
+        args.model.display(),
+        parameter.field()
+    );
+    println!(
+        "{:>10}  {:>8}  {:>28}  {:>11}  {:>9}  {:>11}",
+        "value", "ωα/ωh", "natural frequencies (Hz)", "U_F (m/s)", "f_F (Hz)", "U_D (m/s)"
+    );
+    for p in &points {
+        let freqs = p
+            .natural_frequencies_hz
+            .iter()
+            .take(3)
+            .map(|f| format!("{f:.1}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let (u, f) = p.flutter.map_or(("—".into(), "—".into()), |f| {
+            (format!("{:.3}", f.speed), format!("{:.2}", f.frequency_hz))
+        });
+        let d = p
+            .divergence
+            .map_or("—".into(), |d| format!("{:.3}", d.speed));
+        println!(
+            "{:>10.5}  {:>8.4}  {freqs:>28}  {u:>11}  {f:>9}  {d:>11}",
+            p.value, p.frequency_ratio
+        );
+    }
+    Ok(())
 }

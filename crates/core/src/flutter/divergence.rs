@@ -7,7 +7,7 @@
 
 use super::eigen::complex_eigen;
 use super::system::{complexify, AeroTable, FlutterSystem};
-use super::vg::{invert, matched_mach};
+use super::vg::{invert, solve_matched};
 use crate::error::ModelError;
 use crate::model::MachSpec;
 
@@ -54,8 +54,9 @@ pub fn divergence_at_mach(
     }))
 }
 
-/// Divergence at the model's Mach: fixed, or matched (`M = U_D/a`, fixed-point iteration
-/// from `M = 0` to `|ΔM| < 1e-7`).
+/// Divergence at the model's Mach: fixed, or matched (`M = U_D/a`,
+/// [`super::vg::solve_matched`]); `None` also when no matched point exists below
+/// `M = 0.95`.
 pub fn divergence(
     system: &FlutterSystem,
     table: &AeroTable,
@@ -63,21 +64,11 @@ pub fn divergence(
     match system.airfoil.spec.aero.mach {
         MachSpec::Fixed(m) => divergence_at_mach(system, table, m),
         MachSpec::Matched(_) => {
-            let mut mach = 0.0;
-            for _ in 0..30 {
-                let Some(d) = divergence_at_mach(system, table, mach)? else {
-                    return Ok(None);
-                };
-                let next = matched_mach(system, d.speed)?;
-                if (next - mach).abs() < 1e-7 {
-                    return Ok(Some(d));
-                }
-                mach = next;
-            }
-            Err(ModelError::Numerical {
-                what: "matched-point divergence",
-                detail: "Mach iteration did not converge".into(),
-            })
+            let (_, found, d) = solve_matched(system, |m| {
+                let d = divergence_at_mach(system, table, m)?;
+                Ok((d.map(|d| d.speed), d))
+            })?;
+            Ok(if found { d } else { None })
         }
     }
 }

@@ -17,12 +17,18 @@
 //! println!("{:?} {:?}", result.flutter, div);
 //! ```
 
+pub mod describing;
 pub mod divergence;
 pub mod eigen;
+pub mod pk;
+pub mod study;
 pub mod system;
 pub mod vg;
 
+pub use describing::{describing_function_lco, lco_at, LcoOptions, LcoPoint, LcoResult};
 pub use divergence::{divergence, divergence_at_mach, Divergence};
+pub use pk::{pk, pk_at_mach, PkBranch, PkDamping, PkOptions, PkPoint, PkResult};
+pub use study::{linear_values, parameter_study, with_parameter, StudyParameter, StudyPoint};
 pub use system::{AeroTable, FlutterSystem, Order};
 pub use vg::{
     default_vg_grid, log_grid, vg, vg_at_mach, FlutterPoint, SearchRange, VgBranch, VgOptions,

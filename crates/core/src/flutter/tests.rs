@@ -38,10 +38,530 @@ fn hodges_typical_section() {
             f.reduced_velocity, f.frequency, f.reduced_frequency, f.mode, d.reduced_velocity
         );
         assert!((d.reduced_velocity - 8f64.sqrt()).abs() < 1e-9);
+        // ω_α = 1 rad/s, so ω_F/ω_α is the frequency itself.
         if deficiency == LiftDeficiency::Jones {
             assert!((f.reduced_velocity - 2.170).abs() < 0.002, "{f:?}");
-            // ω_α = 1 rad/s, so ω_F/ω_α is the frequency itself.
             assert!((f.frequency - 0.644).abs() < 0.002, "{f:?}");
+        } else {
+            // Exact C(k): no printed reference; regression on the measured 2.183915 /
+            // 0.648984 (1e-5: far above the 1e-11 refinement, below any real change).
+            assert!((f.reduced_velocity - 2.183915).abs() < 1e-5, "{f:?}");
+            assert!((f.frequency - 0.648984).abs() < 1e-5, "{f:?}");
+        }
+        assert_eq!(f.mode, 1, "the pitch-like (second) branch flutters");
+    }
+}
+
+fn seed(name: &str) -> Airfoil {
+    Airfoil::new(&model(name)).unwrap()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// With the structural damping treated alike (hysteretic `(1 + ig_s)GK` in both), a
+/// neutral p-k root `p = iω` satisfies the V-g equation with `g = g_s`: the two flutter
+/// points coincide up to the root-finding tolerances (1e-11 relative in k and U).
+/// Measured: 8e-13 (Hodges, g_s = 0), 9e-13 (rigid K_α = 2400, DLM, g_s = 0.01), 2.3e-10
+/// (flexible K_α = 2400); 1e-8 bounds the propagated iteration errors. With modal viscous
+/// damping instead p-k is 0.33 % (rigid) and 0.38 % (flexible) lower: the equivalent
+/// hysteretic damping of a viscous mode is 2ζω_f/ω_i, not 2ζ, and g_s = 0.01 moves the
+/// flutter speed by about 1 %, which bounds the difference.
+#[test]
+fn vg_and_pk_agree() {
+    let hodges = hodges(LiftDeficiency::Jones);
+    let rigid = seed("rigid-ka2400");
+    let flexible = seed("flexible-ka2400");
+    for airfoil in [&hodges, &rigid, &flexible] {
+        let table = AeroTable::new();
+        let system = FlutterSystem::new(airfoil, Order::Reduced);
+        let v = vg(&system, &table, &VgOptions::default())
+            .unwrap()
+            .flutter
+            .unwrap();
+        let p = pk(&system, &table, &PkOptions::default()).unwrap();
+        let pf = p.flutter.unwrap();
+        eprintln!(
+            "V-g {:.10} m/s {:.6} Hz, p-k {:.10} m/s {:.6} Hz: {:.1e}",
+            v.speed,
+            v.frequency_hz,
+            pf.speed,
+            pf.frequency_hz,
+            rel(pf.speed, v.speed)
+        );
+        assert!(rel(pf.speed, v.speed) < 1e-8);
+        assert!(rel(pf.frequency, v.frequency) < 1e-8);
+        assert!((pf.reduced_frequency - v.reduced_frequency).abs() < 1e-8);
+        assert_eq!(pf.mode, v.mode);
+        // p-k damping changes sign at the flutter speed on the fluttering branch.
+        let branch = &p.branches[pf.mode];
+        let below = branch
+            .points
+            .iter()
+            .rev()
+            .find(|q| q.speed < pf.speed)
+            .unwrap();
+        let above = branch.points.iter().find(|q| q.speed > pf.speed).unwrap();
+        assert!(below.damping < 0.0 && above.damping > 0.0);
+        if airfoil.structure.damping_ratio > 0.0 {
+            let viscous = pk(
+                &system,
+                &table,
+                &PkOptions {
+                    damping: PkDamping::Viscous,
+                    ..PkOptions::default()
+                },
+            )
+            .unwrap()
+            .flutter
+            .unwrap();
+            eprintln!(
+                "  viscous p-k {:.6} m/s ({:+.2e})",
+                viscous.speed,
+                (viscous.speed - v.speed) / v.speed
+            );
+            assert!(rel(viscous.speed, v.speed) < 0.01);
+            assert!(
+                rel(viscous.speed, v.speed) > 1e-4,
+                "viscous is a different model"
+            );
         }
     }
+}
+
+/// The refined crossing does not depend on the k grid: grids of 11 to 321 points from 2 to
+/// 0.01 give the same flutter speed to 1e-9 (Illinois to 1e-11 in k), while the coarse
+/// bracket of the 11-point grid is off by more than 1 %. Same for the seed rigid DLM model
+/// (41 vs 161 points, 1e-9).
+#[test]
+fn flutter_speed_is_grid_independent() {
+    let airfoil = hodges(LiftDeficiency::Jones);
+    let system = FlutterSystem::new(&airfoil, Order::Reduced);
+    let table = AeroTable::new();
+    let speeds: Vec<f64> = [11, 21, 41, 81, 161, 321]
+        .iter()
+        .map(|&n| {
+            let options = VgOptions {
+                reduced_frequencies: Some(log_grid(2.0, 0.01, n)),
+                ..VgOptions::default()
+            };
+            vg(&system, &table, &options)
+                .unwrap()
+                .flutter
+                .unwrap()
+                .speed
+        })
+        .collect();
+    eprintln!("{speeds:?}");
+    for u in &speeds {
+        assert!(rel(*u, speeds[5]) < 1e-9, "{speeds:?}");
+    }
+    // The coarse grid's bracket around the crossing is far from it.
+    let coarse = vg(
+        &system,
+        &table,
+        &VgOptions {
+            reduced_frequencies: Some(log_grid(2.0, 0.01, 11)),
+            ..VgOptions::default()
+        },
+    )
+    .unwrap();
+    let nearest = coarse.branches[1]
+        .points
+        .iter()
+        .map(|p| rel(p.speed, speeds[5]))
+        .fold(f64::INFINITY, f64::min);
+    assert!(nearest > 0.01, "{nearest}");
+
+    let rigid = seed("rigid-ka2400");
+    let system = FlutterSystem::new(&rigid, Order::Reduced);
+    let table = AeroTable::new();
+    let u: Vec<f64> = [41, 161]
+        .iter()
+        .map(|&n| {
+            let options = VgOptions {
+                reduced_frequencies: Some(log_grid(2.0, 0.01, n)),
+                ..VgOptions::default()
+            };
+            vg(&system, &table, &options)
+                .unwrap()
+                .flutter
+                .unwrap()
+                .speed
+        })
+        .collect();
+    assert!(rel(u[0], u[1]) < 1e-9, "{u:?}");
+}
+
+/// The 4-mode fictitious-mass model against the full 18-DOF model (both V-g, DLM): the
+/// basis is a Ritz approximation (its first bending frequency is 0.11 % high), measured
+/// flutter differences 4.9e-4 (K_α = 800) and 1.3e-4 (2400), divergence 1.5e-3 and 3.5e-3;
+/// tolerances 1e-3 and 5e-3. For the rigid (2-DOF) models the basis spans the space:
+/// identical to 1e-9.
+#[test]
+fn full_order_and_reduced_agree() {
+    for (name, flutter_tol, divergence_tol) in [
+        ("flexible-ka800", 1e-3, 5e-3),
+        ("flexible-ka2400", 1e-3, 5e-3),
+        ("rigid-ka800", 1e-9, 1e-9),
+    ] {
+        let airfoil = seed(name);
+        let table = AeroTable::new();
+        let mut out = Vec::new();
+        for order in [Order::Reduced, Order::Full] {
+            let system = FlutterSystem::new(&airfoil, order);
+            let f = vg(&system, &table, &VgOptions::default())
+                .unwrap()
+                .flutter
+                .unwrap();
+            let d = divergence(&system, &table).unwrap().unwrap();
+            out.push((f, d));
+        }
+        let (fr, dr) = out[0];
+        let (ff, df) = out[1];
+        eprintln!(
+            "{name}: flutter {:.4} vs {:.4} m/s ({:.1e}), {:.3} vs {:.3} Hz; divergence {:.3} vs {:.3} ({:.1e})",
+            fr.speed, ff.speed, rel(fr.speed, ff.speed), fr.frequency_hz, ff.frequency_hz,
+            dr.speed, df.speed, rel(dr.speed, df.speed)
+        );
+        assert!(rel(fr.speed, ff.speed) < flutter_tol);
+        assert!(rel(fr.frequency, ff.frequency) < flutter_tol);
+        assert!(rel(dr.speed, df.speed) < divergence_tol);
+    }
+}
+
+/// Rigid strip with Theodorsen aerodynamics: `q_D = K_α/(4πb²(a_h + ½))` (steady lift 2π at
+/// the quarter chord, moment arm b(a_h + ½)): closed form to 1e-10.
+#[test]
+fn rigid_divergence_closed_form() {
+    let mut spec = model("rigid-ka2400");
+    spec.aero.method = crate::model::AeroMethod::Theodorsen;
+    let airfoil = Airfoil::new(&spec).unwrap();
+    let system = FlutterSystem::new(&airfoil, Order::Reduced);
+    let d = divergence(&system, &AeroTable::new()).unwrap().unwrap();
+    let b = 0.078;
+    let a_h = -0.25;
+    let q = 2400.0 / (4.0 * std::f64::consts::PI * b * b * (a_h + 0.5));
+    assert!(rel(d.dynamic_pressure, q) < 1e-10, "{d:?} vs {q}");
+    assert!(rel(d.speed, (2.0 * q / 1.225).sqrt()) < 1e-10);
+}
+
+/// N(A)/K_α → 1 as A/s → ∞ (1 − N ≈ 4s/(πA) = 1.3e-4 at A/s = 1e4), so the DF-LCO speed
+/// tends to the linear flutter speed: within 1e-3 relative at A/s = 1e4 (measured 9e-5 for
+/// the seed rigid model, DLM), and closer at 1e4 than at 100.
+#[test]
+fn lco_tends_to_linear_flutter() {
+    for airfoil in [hodges(LiftDeficiency::Jones), seed("rigid-ka2400")] {
+        let table = AeroTable::new();
+        let linear = vg(
+            &FlutterSystem::new(&airfoil, Order::Reduced),
+            &table,
+            &VgOptions::default(),
+        )
+        .unwrap()
+        .flutter
+        .unwrap();
+        let r = describing_function_lco(&airfoil, &table, &[100.0, 1e4], &LcoOptions::default())
+            .unwrap();
+        let u100 = r.points[0].flutter.unwrap().speed;
+        let u1e4 = r.points[1].flutter.unwrap().speed;
+        eprintln!("linear {} A/s 100: {u100}, 1e4: {u1e4}", linear.speed);
+        assert!(rel(u1e4, linear.speed) < 1e-3);
+        assert!(rel(u1e4, linear.speed) < rel(u100, linear.speed));
+        assert!((r.points[1].stiffness_ratio - 1.0).abs() < 2e-4);
+    }
+}
+
+/// Seed Fig. 6 (K_α = 2400, rigid): the DF minimum LCO speed is near A/s = 2.5; LCOs are
+/// unstable below the minimum and stable above it (stable LCOs below the linear flutter
+/// speed). Measured: minimum 148.41 m/s at A/s = 2.373, linear flutter 213.79 m/s.
+/// K_α = 800: the LCO speed falls with amplitude towards the linear flutter speed: unstable
+/// LCOs above the flutter boundary (seed Fig. 7).
+#[test]
+fn lco_seed_trends() {
+    let airfoil = seed("rigid-ka2400");
+    let table = AeroTable::new();
+    let ratios = [1.5, 2.0, 2.5, 3.0, 5.0, 10.0];
+    let r = describing_function_lco(&airfoil, &table, &ratios, &LcoOptions::default()).unwrap();
+    let m = r.minimum.unwrap();
+    let um = m.flutter.unwrap().speed;
+    eprintln!(
+        "K_α 2400 rigid: minimum {um:.3} m/s at A/s {:.4}",
+        m.amplitude_ratio
+    );
+    assert!((2.0..3.0).contains(&m.amplitude_ratio), "{m:?}");
+    for p in &r.points {
+        assert!(p.flutter.unwrap().speed >= um);
+        assert_eq!(
+            p.stable,
+            Some(p.amplitude_ratio > m.amplitude_ratio),
+            "{p:?}"
+        );
+    }
+    let airfoil = seed("rigid-ka800");
+    let table = AeroTable::new();
+    let r = describing_function_lco(&airfoil, &table, &[3.0, 5.0, 10.0], &LcoOptions::default())
+        .unwrap();
+    assert!(r.points.iter().all(|p| p.stable == Some(false)), "{r:?}");
+}
+
+/// Seed trends (DLM, M = 0, 4-mode basis). Measured (V-g, g_s = 0.01):
+/// rigid K_α = 800: flutter 166.84 m/s, 121.58 Hz, divergence 268.67 m/s;
+/// rigid 2400: 213.79 m/s, 157.55 Hz, divergence 465.34; flexible 800: 166.14 m/s,
+/// 117.39 Hz, divergence 248.80; flexible 2400: 165.41 m/s, 142.30 Hz, divergence 383.27.
+/// Regression to 1e-6 relative, and the seed's statements: the flexible flutter speed is
+/// below the rigid one at K_α = 2400 (ω_α/ω_h = 1.41 > 1); divergence is above flutter at
+/// both stiffnesses (ω_α/ω_h ≥ 0.815 > 0.7).
+#[test]
+fn seed_flutter_and_divergence() {
+    let expected = [
+        ("rigid-ka800", 166.84076839, 121.57582981, 268.66566671),
+        ("rigid-ka2400", 213.78523370, 157.55187759, 465.34258498),
+        ("flexible-ka800", 166.13568447, 117.39270315, 248.80246260),
+        ("flexible-ka2400", 165.41096708, 142.29853578, 383.27314461),
+    ];
+    let mut speeds = Vec::new();
+    for (name, u, f, ud) in expected {
+        let airfoil = seed(name);
+        let table = AeroTable::new();
+        let system = FlutterSystem::new(&airfoil, Order::Reduced);
+        let fl = vg(&system, &table, &VgOptions::default())
+            .unwrap()
+            .flutter
+            .unwrap();
+        let d = divergence(&system, &table).unwrap().unwrap();
+        eprintln!(
+            "{name}: flutter {:.8} m/s {:.8} Hz k {:.5} U/(bω_α) {:.4}; divergence {:.8} m/s",
+            fl.speed, fl.frequency_hz, fl.reduced_frequency, fl.reduced_velocity, d.speed
+        );
+        assert!(
+            rel(fl.speed, u) < 1e-6 && rel(fl.frequency_hz, f) < 1e-6 && rel(d.speed, ud) < 1e-6
+        );
+        assert!(d.speed > fl.speed);
+        speeds.push(fl.speed);
+    }
+    assert!(speeds[3] < speeds[1]);
+}
+
+/// Pitch-stiffness study (seed Figs. 4–5): divergence falls below flutter when
+/// ω_α/ω_h < 0.7 (seed). We bisect the crossover K_α where U_D = U_F for the rigid and the
+/// flexible model (cached Q(k)) and find ω_α/ω_h = 0.669 (rigid) and 0.691 (flexible) —
+/// the seed's "< 0.7"; checked to lie in (0.6, 0.7). The flexible flutter speed is below
+/// the rigid one for every ω_α/ω_h > 1 of the 200–4000 N·m/rad grid (the seed's statement
+/// for ω_α/ω_h > 1); at 0.71 and 0.91 it is above (measured 204.5 vs 202.7 and 152.2 vs
+/// 151.3 m/s).
+#[test]
+fn pitch_stiffness_study_trends() {
+    let values = linear_values(200.0, 4000.0, 20);
+    let mut studies = Vec::new();
+    for name in ["rigid-ka2400", "flexible-ka2400"] {
+        let spec = model(name);
+        let table = AeroTable::new();
+        let options = VgOptions::default();
+        let points = parameter_study(
+            &spec,
+            StudyParameter::PitchStiffness,
+            &values,
+            &table,
+            Order::Reduced,
+            &options,
+        )
+        .unwrap();
+        // Crossover of divergence and flutter by bisection on K_α.
+        let gap = |ka: f64| -> (f64, f64) {
+            let p = &parameter_study(
+                &spec,
+                StudyParameter::PitchStiffness,
+                &[ka],
+                &table,
+                Order::Reduced,
+                &options,
+            )
+            .unwrap()[0];
+            (
+                p.divergence.unwrap().speed - p.flutter.unwrap().speed,
+                p.frequency_ratio,
+            )
+        };
+        let (mut lo, mut hi) = (400.0, 600.0);
+        assert!(gap(lo).0 < 0.0 && gap(hi).0 > 0.0);
+        while hi - lo > 0.5 {
+            let mid = 0.5 * (lo + hi);
+            if gap(mid).0 < 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let ratio = gap(0.5 * (lo + hi)).1;
+        eprintln!(
+            "{name}: divergence = flutter at K_α = {:.1}, ω_α/ω_h = {ratio:.4}",
+            0.5 * (lo + hi)
+        );
+        assert!((0.6..0.7).contains(&ratio), "{ratio}");
+        for p in &points {
+            let (u, d) = (p.flutter.unwrap().speed, p.divergence.unwrap().speed);
+            assert_eq!(d < u, p.frequency_ratio < ratio, "{name} K_α {}", p.value);
+        }
+        studies.push(points);
+    }
+    for (r, f) in studies[0].iter().zip(&studies[1]) {
+        let (ur, uf) = (r.flutter.unwrap().speed, f.flutter.unwrap().speed);
+        eprintln!(
+            "K_α {:6.0} ω_α/ω_h {:.3}: rigid {:8.3} flexible {:8.3} m/s",
+            r.value, r.frequency_ratio, ur, uf
+        );
+        if r.frequency_ratio > 1.0 {
+            assert!(uf < ur, "K_α {}", r.value);
+        }
+    }
+}
+
+/// The AR = 20 DLM loses 5.5 % of the steady lift at mid-span. Rigid K_α = 2400, V-g on
+/// k ∈ [0.1, 2] (15 points, refined): DLM AR 20 213.79 m/s, Theodorsen (exact C(k))
+/// 217.60 m/s (+1.8 %), and (ignored test below) DLM AR 100 214.09 m/s. Divergence:
+/// 465.34, 452.78 and 455.11 m/s (∝ c_lα^(−1/2): the 5.5 % deficit raises it 2.8 %). The
+/// flutter speed is insensitive to the span deficit (AR 100 moves it 0.14 %); the
+/// remaining 1.7 % to Theodorsen is the chordwise discretization (10 boxes). Checked:
+/// Theodorsen within 3 % of DLM AR 20 and above it.
+#[test]
+fn dlm_against_theodorsen_flutter() {
+    let run = |method: crate::model::AeroMethod, ar: f64, boxes: usize| {
+        let mut spec = model("rigid-ka2400");
+        spec.aero.method = method;
+        spec.aero.aspect_ratio = ar;
+        spec.aero.spanwise_boxes = boxes;
+        let airfoil = Airfoil::new(&spec).unwrap();
+        let table = AeroTable::new();
+        let system = FlutterSystem::new(&airfoil, Order::Reduced);
+        let options = VgOptions {
+            reduced_frequencies: Some(log_grid(2.0, 0.1, 15)),
+            ..VgOptions::default()
+        };
+        let f = vg(&system, &table, &options).unwrap().flutter.unwrap();
+        let d = divergence(&system, &table).unwrap().unwrap();
+        eprintln!(
+            "{method:?} AR {ar}: flutter {:.3} m/s {:.3} Hz, divergence {:.3} m/s",
+            f.speed, f.frequency_hz, d.speed
+        );
+        (f.speed, d.speed)
+    };
+    let (dlm, dlm_div) = run(crate::model::AeroMethod::Dlm, 20.0, 20);
+    let (th, th_div) = run(crate::model::AeroMethod::Theodorsen, 20.0, 20);
+    assert!(th > dlm && rel(th, dlm) < 0.03);
+    assert!(dlm_div > th_div && rel(dlm_div, th_div) < 0.04);
+}
+
+/// The same at AR 100 (100 spanwise boxes: 25× the influence cost, ~13 s): ignored by
+/// default, `cargo test --release -p freeplay-core dlm_ar100 -- --ignored`.
+#[test]
+#[ignore]
+fn dlm_ar100_flutter() {
+    let mut spec = model("rigid-ka2400");
+    spec.aero.aspect_ratio = 100.0;
+    spec.aero.spanwise_boxes = 100;
+    let airfoil = Airfoil::new(&spec).unwrap();
+    let table = AeroTable::new();
+    let system = FlutterSystem::new(&airfoil, Order::Reduced);
+    let options = VgOptions {
+        reduced_frequencies: Some(log_grid(2.0, 0.1, 15)),
+        ..VgOptions::default()
+    };
+    let f = vg(&system, &table, &options).unwrap().flutter.unwrap();
+    let d = divergence(&system, &table).unwrap().unwrap();
+    eprintln!(
+        "AR 100: flutter {:.3} m/s, divergence {:.3} m/s",
+        f.speed, d.speed
+    );
+    assert!(rel(f.speed, 214.088) < 1e-4 && rel(d.speed, 455.107) < 1e-4);
+}
+
+/// Matched Mach: the result's Mach equals U_F/a (to the 1e-7 iteration tolerance) and
+/// compressibility lowers the flutter speed relative to M = 0 (M ≈ 0.6: Prandtl–Glauert
+/// raises the lift slope); the same for divergence (U_D/a).
+#[test]
+fn matched_mach_is_consistent() {
+    let mut spec = model("rigid-ka2400");
+    spec.aero.mach = crate::model::MachSpec::Matched(crate::model::MatchedTag::Matched);
+    let airfoil = Airfoil::new(&spec).unwrap();
+    let table = AeroTable::new();
+    let system = FlutterSystem::new(&airfoil, Order::Reduced);
+    let options = VgOptions {
+        reduced_frequencies: Some(log_grid(2.0, 0.1, 21)),
+        ..VgOptions::default()
+    };
+    let r = vg(&system, &table, &options).unwrap();
+    let f = r.flutter.unwrap();
+    eprintln!("matched: {:.3} m/s at M {:.5}", f.speed, r.mach);
+    assert!((r.mach - f.speed / 340.3).abs() < 1e-6);
+    assert!(f.speed < 213.785);
+    let d = divergence(&system, &table).unwrap().unwrap();
+    eprintln!("matched divergence: {:.3} m/s at M {:.5}", d.speed, d.mach);
+    assert!((d.mach - d.speed / 340.3).abs() < 1e-6 && d.speed < 465.342);
+}
+
+/// Close frequencies (ω_h/ω_α = 0.95): no branch swapping — along every branch the
+/// frequency changes smoothly (< 10 % between neighbouring k of the 1.07-ratio grid) and
+/// V-g and p-k (tracked in speed, independently) agree to 1e-8.
+#[test]
+fn close_frequencies_do_not_swap_branches() {
+    let mut spec = model("typical-section-hodges");
+    if let crate::model::StructureSpec::TypicalSection(t) = &mut spec.structure {
+        t.frequency_ratio = 0.95;
+    }
+    let airfoil = Airfoil::new(&spec).unwrap();
+    let table = AeroTable::new();
+    let system = FlutterSystem::new(&airfoil, Order::Reduced);
+    let r = vg(&system, &table, &VgOptions::default()).unwrap();
+    for b in &r.branches {
+        for w in b.points.windows(2) {
+            assert!(rel(w[1].frequency, w[0].frequency) < 0.1, "{w:?}");
+        }
+    }
+    let v = r.flutter.unwrap();
+    let p = pk(&system, &table, &PkOptions::default())
+        .unwrap()
+        .flutter
+        .unwrap();
+    eprintln!(
+        "ω_h/ω_α = 0.95: V-g {} p-k {}",
+        v.reduced_velocity, p.reduced_velocity
+    );
+    assert!(rel(p.speed, v.speed) < 1e-8);
+}
+
+/// A table is tied to one aerodynamic geometry.
+#[test]
+fn aero_table_rejects_other_geometry() {
+    let table = AeroTable::new();
+    let a = hodges(LiftDeficiency::Jones);
+    let b = hodges(LiftDeficiency::Exact);
+    assert!(table.full_matrix(&a, 0.0, 0.3).is_ok());
+    assert!(table.full_matrix(&a, 0.0, 0.3).is_ok());
+    assert_eq!(table.evaluations(), 1);
+    assert!(table.full_matrix(&b, 0.0, 0.3).is_err());
+}
+
+/// Bad options are errors naming the option.
+#[test]
+fn invalid_options() {
+    let airfoil = hodges(LiftDeficiency::Jones);
+    let table = AeroTable::new();
+    let system = FlutterSystem::new(&airfoil, Order::Reduced);
+    let bad = VgOptions {
+        reduced_frequencies: Some(vec![0.5, 0.0]),
+        ..VgOptions::default()
+    };
+    assert!(vg(&system, &table, &bad)
+        .unwrap_err()
+        .to_string()
+        .contains("reduced_frequencies"));
+    let err =
+        describing_function_lco(&airfoil, &table, &[0.5], &LcoOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("amplitude_ratios"), "{err}");
+    let err = with_parameter(&airfoil.spec, StudyParameter::Thickness, 0.002).unwrap_err();
+    assert!(err.to_string().contains("structure.kind"), "{err}");
+    let err = with_parameter(&model("rigid-ka800"), StudyParameter::Thickness, -1.0).unwrap_err();
+    assert!(err.to_string().contains("thickness"), "{err}");
 }

@@ -60,9 +60,12 @@ pub fn log_grid(start: f64, stop: f64, count: usize) -> Vec<f64> {
         return vec![start];
     }
     let (a, b) = (start.ln(), stop.ln());
-    (0..count)
+    let mut grid: Vec<f64> = (0..count)
         .map(|i| (a + (b - a) * i as f64 / (count - 1) as f64).exp())
-        .collect()
+        .collect();
+    grid[0] = start;
+    grid[count - 1] = stop;
+    grid
 }
 
 /// One point of a V-g branch.
@@ -127,7 +130,8 @@ pub struct VgResult {
     pub structural_damping: f64,
     /// The branches.
     pub branches: Vec<VgBranch>,
-    /// Every refined crossing `g = g_s` from below, by increasing speed.
+    /// Refined crossings `g = g_s` from below, by increasing speed: every crossing of the
+    /// six lowest branches, and of higher branches those that could be the lowest.
     pub crossings: Vec<FlutterPoint>,
     /// The lowest-speed crossing, `None` if no branch crosses in the searched range.
     pub flutter: Option<FlutterPoint>,
@@ -293,30 +297,48 @@ pub fn vg_at_mach(
                 .collect(),
         })
         .collect();
-    // Crossings of g_s from below, refined.
+    // Crossings of g_s from below. Candidates are refined in order of their coarse speed:
+    // all of the `watched` lowest branches, and higher branches only when they could be
+    // below the lowest refined speed so far (the full-order model's high bending branches
+    // cross at speeds far beyond the flutter speed and would cost many Q(k) evaluations).
     let gs = system.structural_damping;
-    let mut crossings = Vec::new();
+    let mut candidates = Vec::new();
     for mode in 0..n {
-        for w in samples.windows(2) {
-            let (ka, ea) = (&w[0].0, &w[0].1[mode]);
-            let (kb, eb) = (&w[1].0, &w[1].1[mode]);
-            let (Some(pa), Some(pb)) = (solver.point(*ka, ea.z), solver.point(*kb, eb.z)) else {
+        for (j, w) in samples.windows(2).enumerate() {
+            let (Some(pa), Some(pb)) = (
+                solver.point(w[0].0, w[0].1[mode].z),
+                solver.point(w[1].0, w[1].1[mode].z),
+            ) else {
                 continue;
             };
             if pa.damping - gs < 0.0 && pb.damping - gs >= 0.0 {
-                let (k, z) = refine_crossing(&solver, (*ka, ea), (*kb, eb), gs, options.tolerance)?;
-                if let Some(p) = solver.point(k, z) {
-                    crossings.push(FlutterPoint {
-                        speed: p.speed,
-                        frequency: p.frequency,
-                        frequency_hz: p.frequency_hz,
-                        reduced_frequency: k,
-                        reduced_velocity: p.speed / (system.semichord() * system.pitch_frequency()),
-                        mode,
-                        mach,
-                    });
-                }
+                candidates.push((pa.speed.min(pb.speed), mode, j));
             }
+        }
+    }
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut crossings: Vec<FlutterPoint> = Vec::new();
+    for (coarse_speed, mode, j) in candidates {
+        let best = crossings
+            .iter()
+            .map(|c| c.speed)
+            .fold(f64::INFINITY, f64::min);
+        if mode >= watched && coarse_speed > best {
+            continue;
+        }
+        let (ka, ea) = (samples[j].0, &samples[j].1[mode]);
+        let (kb, eb) = (samples[j + 1].0, &samples[j + 1].1[mode]);
+        let (k, z) = refine_crossing(&solver, (ka, ea), (kb, eb), gs, options.tolerance)?;
+        if let Some(p) = solver.point(k, z) {
+            crossings.push(FlutterPoint {
+                speed: p.speed,
+                frequency: p.frequency,
+                frequency_hz: p.frequency_hz,
+                reduced_frequency: k,
+                reduced_velocity: p.speed / (system.semichord() * system.pitch_frequency()),
+                mode,
+                mach,
+            });
         }
     }
     crossings.sort_by(|a, b| a.speed.total_cmp(&b.speed));
@@ -424,9 +446,9 @@ fn refine_crossing(
     Ok(best)
 }
 
-/// The V-g analysis at the model's Mach number: fixed, or matched (`M = U/a` at the
-/// flutter speed, by fixed-point iteration on the flutter speed from `M = 0`, to
-/// `|ΔM| < 1e-7`; without flutter the result is that of `M = 0`).
+/// The V-g analysis at the model's Mach number: fixed, or matched (`M = U_F/a`, see
+/// [`solve_matched`]). Without a matched point (no flutter at `M = 0`, or `U_F/a > M` up
+/// to `M = 0.95`) the result has no flutter and is that of the last Mach tried.
 pub fn vg(
     system: &FlutterSystem,
     table: &AeroTable,
@@ -435,33 +457,82 @@ pub fn vg(
     match system.airfoil.spec.aero.mach {
         MachSpec::Fixed(m) => vg_at_mach(system, table, m, options),
         MachSpec::Matched(_) => {
-            let mut mach = 0.0;
-            for _ in 0..30 {
-                let r = vg_at_mach(system, table, mach, options)?;
-                let Some(f) = r.flutter else { return Ok(r) };
-                let next = matched_mach(system, f.speed)?;
-                if (next - mach).abs() < 1e-7 {
-                    return Ok(r);
-                }
-                mach = next;
+            let (_, found, mut r) = solve_matched(system, |m| {
+                let r = vg_at_mach(system, table, m, options)?;
+                Ok((r.flutter.map(|f| f.speed), r))
+            })?;
+            if !found {
+                r.flutter = None;
+                r.crossings.clear();
             }
-            Err(ModelError::Numerical {
-                what: "matched-point flutter",
-                detail: "Mach iteration did not converge".into(),
-            })
+            Ok(r)
         }
     }
 }
 
-pub(crate) fn matched_mach(system: &FlutterSystem, speed: f64) -> Result<f64, ModelError> {
-    let m = system.airfoil.mach_at(speed);
-    if !(0.0..0.95).contains(&m) {
-        return Err(ModelError::invalid(
-            "aero.mach",
-            format!(
-                "matched Mach {m:.3} at {speed:.1} m/s is outside the subsonic range [0, 0.95)"
-            ),
-        ));
+/// Highest Mach number of a matched point (the DLM is subsonic).
+pub const MATCHED_MACH_MAX: f64 = 0.95;
+
+/// Solve the matched-point condition `M = U(M)/a` on `[0, 0.95]`, where `eval(M)` returns
+/// the critical speed at Mach `M` (and a result to keep): fixed-point steps `M ← U(M)/a`
+/// until the root is bracketed, then Illinois false position on `h(M) = U(M)/a − M`, to
+/// `|h| < 1e-7`. Returns the Mach number, whether a matched point was found, and the
+/// result at that Mach.
+pub fn solve_matched<T>(
+    system: &FlutterSystem,
+    mut eval: impl FnMut(f64) -> Result<(Option<f64>, T), ModelError>,
+) -> Result<(f64, bool, T), ModelError> {
+    let a = system.airfoil.spec.aero.speed_of_sound;
+    let (speed, mut result) = eval(0.0)?;
+    let Some(u0) = speed else {
+        return Ok((0.0, false, result));
+    };
+    let (mut lo, mut h_lo) = (0.0, u0 / a);
+    let mut hi: Option<(f64, f64)> = None;
+    let mut m = (u0 / a).min(MATCHED_MACH_MAX);
+    let mut side = 0;
+    for _ in 0..100 {
+        let (speed, r) = eval(m)?;
+        result = r;
+        let Some(u) = speed else {
+            return Ok((m, false, result));
+        };
+        let h = u / a - m;
+        if h.abs() < 1e-7 {
+            return Ok((m, true, result));
+        }
+        if h > 0.0 {
+            if m >= MATCHED_MACH_MAX {
+                return Ok((m, false, result));
+            }
+            (lo, h_lo) = (m, h);
+            if side == 1 {
+                if let Some((_, hh)) = hi.as_mut() {
+                    *hh *= 0.5;
+                }
+            }
+            side = 1;
+        } else {
+            if hi.is_some() && side == -1 {
+                h_lo *= 0.5;
+            }
+            hi = Some((m, h));
+            side = -1;
+        }
+        m = match hi {
+            None => (u / a).min(MATCHED_MACH_MAX),
+            Some((mh, hh)) => {
+                let x = (lo * hh - mh * h_lo) / (hh - h_lo);
+                if x > lo && x < mh {
+                    x
+                } else {
+                    0.5 * (lo + mh)
+                }
+            }
+        };
     }
-    Ok(m)
+    Err(ModelError::Numerical {
+        what: "matched-point iteration",
+        detail: "M = U/a did not converge".into(),
+    })
 }

@@ -1,0 +1,195 @@
+//! Describing-function limit cycles (seed §2.1, Figs. 6–7).
+//!
+//! For a harmonic pitch motion of amplitude `A` the freeplay spring acts, to first
+//! harmonic, as the linear spring `N(A)·K_α` ([`crate::freeplay::describing_function`]).
+//! The linear flutter speed of the model with `GK = GK₀ + (N/K_α)·K_α φ_αᵀφ_α` is the
+//! speed at which a limit cycle of amplitude `A` exists, at the flutter frequency. A limit
+//! cycle is stable where its amplitude grows with speed (`dU/dA > 0`): a disturbance that
+//! increases the amplitude moves the section to a stiffer, stable linearization.
+
+use super::system::{AeroTable, FlutterSystem, Order};
+use super::vg::{vg, FlutterPoint, VgOptions};
+use crate::error::ModelError;
+use crate::freeplay::describing_function;
+use crate::Airfoil;
+
+/// Options of the describing-function LCO analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LcoOptions {
+    /// The V-g analysis at each amplitude.
+    pub vg: VgOptions,
+    /// Reduced or full order.
+    pub order: Order,
+    /// Refine the minimum LCO speed by golden-section search in `A/s` between the
+    /// neighbours of the lowest grid point (when it is an interior point).
+    pub refine_minimum: bool,
+}
+
+impl Default for LcoOptions {
+    fn default() -> Self {
+        LcoOptions {
+            vg: VgOptions::default(),
+            order: Order::Reduced,
+            refine_minimum: true,
+        }
+    }
+}
+
+/// One amplitude of the describing-function analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LcoPoint {
+    /// `A/s`.
+    pub amplitude_ratio: f64,
+    /// `N(A)/K_α`.
+    pub stiffness_ratio: f64,
+    /// The LCO (flutter point of the linearized model); `None`: no flutter in range.
+    pub flutter: Option<FlutterPoint>,
+    /// `dU/dA > 0` by finite differences with the neighbouring amplitudes; `None` without
+    /// a neighbour with an LCO speed, and at a refined minimum (`dU/dA = 0`).
+    pub stable: Option<bool>,
+}
+
+/// Result of the describing-function analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LcoResult {
+    /// Points by increasing amplitude ratio.
+    pub points: Vec<LcoPoint>,
+    /// The lowest LCO speed (refined if asked and possible).
+    pub minimum: Option<LcoPoint>,
+}
+
+/// The LCO at one amplitude ratio `A/s > 1`.
+pub fn lco_at(
+    airfoil: &Airfoil,
+    table: &AeroTable,
+    amplitude_ratio: f64,
+    options: &LcoOptions,
+) -> Result<LcoPoint, ModelError> {
+    if !(amplitude_ratio.is_finite() && amplitude_ratio > 1.0) {
+        return Err(ModelError::invalid(
+            "amplitude_ratios",
+            format!("each must be a finite number > 1 (A/s ≤ 1 stays inside the gap), got {amplitude_ratio}"),
+        ));
+    }
+    let ratio = describing_function(amplitude_ratio);
+    let system = FlutterSystem::with_pitch_stiffness_factor(airfoil, options.order, ratio);
+    let r = vg(&system, table, &options.vg)?;
+    Ok(LcoPoint {
+        amplitude_ratio,
+        stiffness_ratio: ratio,
+        flutter: r.flutter,
+        stable: None,
+    })
+}
+
+/// The describing-function LCO speeds and frequencies over `amplitude_ratios` (each > 1).
+pub fn describing_function_lco(
+    airfoil: &Airfoil,
+    table: &AeroTable,
+    amplitude_ratios: &[f64],
+    options: &LcoOptions,
+) -> Result<LcoResult, ModelError> {
+    if amplitude_ratios.is_empty() {
+        return Err(ModelError::invalid("amplitude_ratios", "no values given"));
+    }
+    let mut ratios = amplitude_ratios.to_vec();
+    ratios.sort_by(f64::total_cmp);
+    ratios.dedup();
+    let mut points = ratios
+        .iter()
+        .map(|&a| lco_at(airfoil, table, a, options))
+        .collect::<Result<Vec<_>, _>>()?;
+    let speed = |p: &LcoPoint| p.flutter.map(|f| f.speed);
+    let lowest = points
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| speed(p).map(|u| (i, u)))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    let minimum = match lowest {
+        None => None,
+        Some((i, _)) => {
+            let interior = i > 0
+                && i + 1 < points.len()
+                && speed(&points[i - 1]).is_some()
+                && speed(&points[i + 1]).is_some();
+            if options.refine_minimum && interior {
+                Some(golden_minimum(
+                    airfoil,
+                    table,
+                    points[i - 1].amplitude_ratio,
+                    points[i + 1].amplitude_ratio,
+                    points[i],
+                    options,
+                )?)
+            } else {
+                Some(points[i])
+            }
+        }
+    };
+    // Slopes dU/dA by finite differences over the grid plus the refined minimum (so the
+    // grid points next to the minimum get the side of the minimum they lie on).
+    let mut nodes: Vec<(f64, f64)> = points
+        .iter()
+        .filter_map(|p| speed(p).map(|u| (p.amplitude_ratio, u)))
+        .collect();
+    if let Some(m) = minimum.filter(|m| !ratios.contains(&m.amplitude_ratio)) {
+        if let Some(u) = speed(&m) {
+            nodes.push((m.amplitude_ratio, u));
+            nodes.sort_by(|x, y| x.0.total_cmp(&y.0));
+        }
+    }
+    for p in points.iter_mut() {
+        let Some(j) = nodes.iter().position(|n| n.0 == p.amplitude_ratio) else {
+            continue;
+        };
+        let (l, r) = (j.saturating_sub(1), (j + 1).min(nodes.len() - 1));
+        if l != r {
+            p.stable = Some((nodes[r].1 - nodes[l].1) / (nodes[r].0 - nodes[l].0) > 0.0);
+        }
+    }
+    Ok(LcoResult { points, minimum })
+}
+
+/// Golden-section search for the minimum LCO speed on `[a, b]` (relative width 1e-5).
+fn golden_minimum(
+    airfoil: &Airfoil,
+    table: &AeroTable,
+    mut a: f64,
+    mut b: f64,
+    fallback: LcoPoint,
+    options: &LcoOptions,
+) -> Result<LcoPoint, ModelError> {
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    let eval = |x: f64| -> Result<(f64, LcoPoint), ModelError> {
+        let p = lco_at(airfoil, table, x, options)?;
+        Ok((p.flutter.map_or(f64::INFINITY, |f| f.speed), p))
+    };
+    let mut c = b - phi * (b - a);
+    let mut d = a + phi * (b - a);
+    let (mut fc, mut pc) = eval(c)?;
+    let (mut fd, mut pd) = eval(d)?;
+    while (b - a) > 1e-5 * b {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            pd = pc;
+            c = b - phi * (b - a);
+            (fc, pc) = eval(c)?;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            pc = pd;
+            d = a + phi * (b - a);
+            (fd, pd) = eval(d)?;
+        }
+    }
+    let best = if fc < fd { pc } else { pd };
+    let fallback_speed = fallback.flutter.map_or(f64::INFINITY, |f| f.speed);
+    if best.flutter.map_or(f64::INFINITY, |f| f.speed) <= fallback_speed {
+        Ok(best)
+    } else {
+        Ok(fallback)
+    }
+}

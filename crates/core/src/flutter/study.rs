@@ -1,0 +1,117 @@
+//! Parameter studies (seed Figs. 3–5): natural frequencies and flutter/divergence speeds
+//! against the pitch stiffness or the plate thickness.
+//!
+//! Each value rebuilds the model from a modified [`ModelSpec`]. The full-order `Q(k)`
+//! depends on the aerodynamic geometry only (chord, elastic axis, mesh, `aero`), which
+//! neither parameter changes, so one [`AeroTable`] serves the whole study: the DLM is
+//! evaluated once per `k`.
+
+use super::divergence::{divergence, Divergence};
+use super::system::{AeroTable, FlutterSystem, Order};
+use super::vg::{vg, FlutterPoint, VgOptions};
+use crate::error::ModelError;
+use crate::model::{ModelSpec, StructureSpec};
+use crate::Airfoil;
+
+/// The parameter varied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StudyParameter {
+    /// `structure.pitch_stiffness`, N·m/rad.
+    PitchStiffness,
+    /// `structure.thickness`, m.
+    Thickness,
+}
+
+impl StudyParameter {
+    /// The model-file field.
+    pub fn field(self) -> &'static str {
+        match self {
+            StudyParameter::PitchStiffness => "structure.pitch_stiffness",
+            StudyParameter::Thickness => "structure.thickness",
+        }
+    }
+}
+
+/// One value of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyPoint {
+    /// The parameter value.
+    pub value: f64,
+    /// Natural frequencies of the full-order linear model, Hz (lowest four at most).
+    pub natural_frequencies_hz: Vec<f64>,
+    /// Uncoupled `ω_α/ω_h`.
+    pub frequency_ratio: f64,
+    /// Linear flutter (V-g), `None` if none in the searched range.
+    pub flutter: Option<FlutterPoint>,
+    /// Static divergence.
+    pub divergence: Option<Divergence>,
+}
+
+/// `spec` with the parameter set to `value` (validated).
+pub fn with_parameter(
+    spec: &ModelSpec,
+    parameter: StudyParameter,
+    value: f64,
+) -> Result<ModelSpec, ModelError> {
+    let mut out = spec.clone();
+    match &mut out.structure {
+        StructureSpec::Flexible(s) | StructureSpec::Rigid(s) => match parameter {
+            StudyParameter::PitchStiffness => s.pitch_stiffness = value,
+            StudyParameter::Thickness => s.thickness = value,
+        },
+        StructureSpec::TypicalSection(_) => {
+            return Err(ModelError::invalid(
+                "structure.kind",
+                format!(
+                    "a study of {} needs a \"flexible\" or \"rigid\" strip, not a typical section",
+                    parameter.field()
+                ),
+            ))
+        }
+    }
+    out.validate()?;
+    Ok(out)
+}
+
+/// The study over `values`, with the model in `order` and the V-g `options`.
+pub fn parameter_study(
+    spec: &ModelSpec,
+    parameter: StudyParameter,
+    values: &[f64],
+    table: &AeroTable,
+    order: Order,
+    options: &VgOptions,
+) -> Result<Vec<StudyPoint>, ModelError> {
+    values
+        .iter()
+        .map(|&value| {
+            let airfoil = Airfoil::new(&with_parameter(spec, parameter, value)?)?;
+            let system = FlutterSystem::new(&airfoil, order);
+            let modes = airfoil.structure.linear_modes()?;
+            let u = airfoil.structure.uncoupled_frequencies();
+            let flutter = vg(&system, table, options)?.flutter;
+            Ok(StudyPoint {
+                value,
+                natural_frequencies_hz: modes
+                    .frequencies
+                    .iter()
+                    .take(4)
+                    .map(|w| w / std::f64::consts::TAU)
+                    .collect(),
+                frequency_ratio: u.pitch / u.plunge,
+                flutter,
+                divergence: divergence(&system, table)?,
+            })
+        })
+        .collect()
+}
+
+/// `count` equally spaced values from `start` to `stop` inclusive (`count ≥ 1`).
+pub fn linear_values(start: f64, stop: f64, count: usize) -> Vec<f64> {
+    if count <= 1 {
+        return vec![start];
+    }
+    (0..count)
+        .map(|i| start + (stop - start) * i as f64 / (count - 1) as f64)
+        .collect()
+}
