@@ -36,6 +36,8 @@ enum Command {
     Classify(commands::classify::Args),
     /// Time response from the seed's initial condition (Verner 6(5), exact switching).
     Simulate(commands::simulate::Args),
+    /// Export the piecewise-linear state-space system at one airspeed as JSON.
+    Model(commands::model::Args),
     /// Parallel parameter sweep (stability map or bifurcation diagram) into Parquet.
     Sweep(commands::sweep::Args),
 }
@@ -50,6 +52,7 @@ fn main() -> ExitCode {
         Command::Study(args) => commands::study::run(&args),
         Command::Classify(args) => commands::classify::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Model(args) => commands::model::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
     };
     match result {

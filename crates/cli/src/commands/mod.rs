@@ -4,6 +4,7 @@ pub mod aero;
 pub mod classify;
 pub mod flutter;
 pub mod lco;
+pub mod model;
 pub mod modes;
 pub mod simulate;
 pub mod study;
