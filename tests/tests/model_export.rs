@@ -34,6 +34,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Solve `a x = b` by Gaussian elimination with partial pivoting.
+#[allow(clippy::needless_range_loop)] // rows i and k of one matrix: indices are clearest
 fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
     let n = b.len();
     for k in 0..n {
