@@ -3,12 +3,13 @@
 //! of every sweep point.
 
 use freeplay_classify::{
-    classify, Classification, ClassifyOptions, ResponseClass, ResponseInput, Section, SectionPoint,
+    classify, largest_lyapunov_flow, Classification, ClassifyOptions, FlowLyapunovOptions,
+    ResponseClass, ResponseInput, Section, SectionPoint,
 };
 
 use crate::error::ModelError;
 use crate::simulate::{
-    simulate, PoincarePoint, Simulation, SimulationError, SimulationOptions, Stop,
+    simulate, AeroFlow, PoincarePoint, Simulation, SimulationError, SimulationOptions, Stop,
 };
 use crate::statespace::StateSpace;
 use crate::Airfoil;
@@ -28,6 +29,31 @@ pub struct ResponseOptions {
     pub output_interval: f64,
     /// Classifier settings (its `transient_time` is set from `transient`).
     pub classify: ClassifyOptions,
+    /// Largest Lyapunov exponent for responses the Poincaré section leaves undecided (no
+    /// period found); `None` never computes it.
+    pub lyapunov: Option<LyapunovSettings>,
+}
+
+/// Settings of the two-trajectory Benettin estimate started from the end of the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LyapunovSettings {
+    /// Measured time, s.
+    pub duration: f64,
+    /// Time between renormalisations, s.
+    pub renorm_interval: f64,
+    /// Separation as a fraction of the state's norm.
+    pub separation_ratio: f64,
+}
+
+impl Default for LyapunovSettings {
+    /// 1 s (≈ 100 cycles of the seed's LCOs), renormalised every 5 ms, separation 1e-7.
+    fn default() -> Self {
+        LyapunovSettings {
+            duration: 1.0,
+            renorm_interval: 5e-3,
+            separation_ratio: 1e-7,
+        }
+    }
 }
 
 impl Default for ResponseOptions {
@@ -39,7 +65,13 @@ impl Default for ResponseOptions {
             divergence_ratio: 100.0,
             rtol: 1e-8,
             output_interval: 1e-4,
-            classify: ClassifyOptions::default(),
+            classify: ClassifyOptions {
+                // A 1-s Benettin estimate on a known limit cycle reads 0.045 per cycle
+                // (finite-time bias); chaos in the seed's cases reads ≈ 0.5 per cycle.
+                lyapunov_per_cycle: 0.1,
+                ..ClassifyOptions::default()
+            },
+            lyapunov: Some(LyapunovSettings::default()),
         }
     }
 }
@@ -218,13 +250,42 @@ pub fn respond_from(
     );
     let mut classify_options = options.classify.clone();
     classify_options.transient_time = Some(options.transient);
-    let result = ResponseInput::new(&t, &y).and_then(|input| {
-        let input = match section {
-            Ok(s) => input.with_section(s),
-            Err(_) => input,
+    let run_classifier = |lyapunov: Option<f64>| {
+        ResponseInput::new(&t, &y).and_then(|input| {
+            let mut input = match &section {
+                Ok(s) => input.with_section(s.clone()),
+                Err(_) => input,
+            };
+            if let Some(l) = lyapunov {
+                input = input.with_lyapunov(l);
+            }
+            classify(&input, &classify_options)
+        })
+    };
+    let mut result = run_classifier(None);
+    let undecided = matches!(&result, Ok(c) if c.period.is_none()
+        && matches!(c.class, ResponseClass::Periodic | ResponseClass::Chaotic));
+    if let (true, Some(settings)) = (undecided, &options.lyapunov) {
+        let state: Vec<f64> = simulation.final_state.iter().copied().collect();
+        let norm = simulation.final_state.norm();
+        let mut flow = AeroFlow {
+            state_space: ss,
+            rtol: options.rtol,
+            atol: 1e-10 * norm,
         };
-        classify(&input, &classify_options)
-    });
+        let lyapunov_options = FlowLyapunovOptions {
+            dt: settings.renorm_interval,
+            transient: 0.0,
+            duration: settings.duration,
+            renorm_interval: settings.renorm_interval,
+            d0: settings.separation_ratio * norm,
+        };
+        if let Ok(estimate) = largest_lyapunov_flow(&mut flow, &state, &lyapunov_options) {
+            if estimate.exponent.is_finite() {
+                result = run_classifier(Some(estimate.exponent));
+            }
+        }
+    }
     let (class, period, frequency_hz, classification, note) = match result {
         Ok(c) => (
             Some(c.class),
@@ -275,4 +336,98 @@ pub fn respond_from(
         classification,
         note,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ModelSpec;
+
+    fn seed(kind: &str, ka: u32) -> Airfoil {
+        let text = std::fs::read_to_string(format!(
+            "{}/../../sweeps/models/{kind}-ka{ka}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
+    }
+
+    fn at(airfoil: &Airfoil, u: f64) -> StateSpace {
+        let rfa = airfoil.fit_rfa(0.0).unwrap();
+        StateSpace::new(airfoil, &rfa, u, airfoil.spec.gap_rad()).unwrap()
+    }
+
+    fn exponent(ss: &StateSpace, x: &nalgebra::DVector<f64>, renorm: f64, separation: f64) -> f64 {
+        let norm = x.norm();
+        let mut flow = AeroFlow {
+            state_space: ss,
+            rtol: 1e-9,
+            atol: 1e-11 * norm,
+        };
+        let options = FlowLyapunovOptions {
+            dt: renorm,
+            transient: 0.0,
+            duration: 1.0,
+            renorm_interval: renorm,
+            d0: separation * norm,
+        };
+        let state: Vec<f64> = x.iter().copied().collect();
+        largest_lyapunov_flow(&mut flow, &state, &options)
+            .unwrap()
+            .exponent
+    }
+
+    /// The seed's Fig. 14 configuration (rigid, K_α = 2400, 180 m/s): a stable LCO,
+    /// symmetric, period 1, the same orbit from α₀/s = 2 and 5 (an attractor: amplitude
+    /// equal to 1e-6), and its largest Lyapunov exponent is near zero (a limit cycle's
+    /// largest exponent is the neutral phase direction): the 1-s Benettin estimate gives
+    /// 6.7 1/s = 0.045 per cycle, against 0.47 per cycle for the chaotic case below; we
+    /// require < 0.1 per cycle, the chaos threshold the airfoil responses use.
+    #[test]
+    fn rigid_ka2400_lco_at_180() {
+        let airfoil = seed("rigid", 2400);
+        let ss = at(&airfoil, 180.0);
+        let options = ResponseOptions::default();
+        let two = respond(&airfoil, &ss, 2.0, &options).unwrap();
+        let five = respond(&airfoil, &ss, 5.0, &options).unwrap();
+        assert_eq!(two.class, Some(ResponseClass::Lco), "{}", two.note);
+        assert_eq!(two.period, Some(1));
+        assert!(
+            (two.pitch_amplitude_ratio - five.pitch_amplitude_ratio).abs()
+                < 1e-6 * two.pitch_amplitude_ratio
+        );
+        let f = two.frequency_hz.unwrap();
+        let lambda = exponent(&ss, &two.simulation.final_state, 5e-3, 1e-7);
+        assert!(lambda.abs() / f < 0.1, "λ = {lambda}, f = {f}");
+    }
+
+    /// The seed's Figs. 16–17 (rigid, K_α = 800, α₀/s = 1): periodic (period 2) at 200 m/s,
+    /// chaotic at 205 m/s with a positive largest exponent that does not depend on the
+    /// Benettin settings: halving the renormalisation interval or the separation changes it
+    /// by less than 15 % (the estimate over 1 s has a statistical spread of ~10 %).
+    #[test]
+    fn rigid_ka800_periodic_then_chaotic() {
+        let airfoil = seed("rigid", 800);
+        let options = ResponseOptions {
+            duration: 3.0,
+            transient: 1.5,
+            ..ResponseOptions::default()
+        };
+        let p = respond(&airfoil, &at(&airfoil, 200.0), 1.0, &options).unwrap();
+        assert_eq!(p.class, Some(ResponseClass::Periodic), "{}", p.note);
+        assert_eq!(p.period, Some(2));
+        let ss = at(&airfoil, 205.0);
+        let c = respond(&airfoil, &ss, 1.0, &options).unwrap();
+        assert_eq!(c.class, Some(ResponseClass::Chaotic), "{}", c.note);
+        let lambda = c.classification.as_ref().unwrap().largest_lyapunov.unwrap();
+        assert!(lambda / c.frequency_hz.unwrap() > 0.1, "λ = {lambda}");
+        let x = &c.simulation.final_state;
+        for (renorm, separation) in [(2.5e-3, 1e-7), (5e-3, 5e-8)] {
+            let other = exponent(&ss, x, renorm, separation);
+            assert!(
+                (other - lambda).abs() < 0.15 * lambda,
+                "{other} vs {lambda}"
+            );
+        }
+    }
 }

@@ -167,6 +167,89 @@ pub fn simulate(
     })
 }
 
+/// Advance `state` (length `ss.size()`) by `duration` seconds without output, with
+/// relative tolerance `rtol` and absolute tolerance `atol`. For the Benettin companion
+/// trajectories of the Lyapunov exponent ([`AeroFlow`]).
+pub fn advance(
+    ss: &StateSpace,
+    state: &mut [f64],
+    duration: f64,
+    rtol: f64,
+    atol: f64,
+) -> Result<Stats, SimulationError> {
+    let n = ss.size();
+    macro_rules! dispatch {
+        ($($size:literal),*) => {
+            $(if n <= $size { return advance_fixed::<$size>(ss, state, duration, rtol, atol); })*
+        };
+    }
+    dispatch!(4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60);
+    Err(SimulationError::StateTooLarge {
+        size: n,
+        max: STATE_SIZES[STATE_SIZES.len() - 1],
+    })
+}
+
+fn dead_band<const N: usize>(ss: &StateSpace) -> DeadBand<N> {
+    let engaged = padded_matrix::<N>(&ss.a_engaged);
+    let b_upper = padded_vector::<N>(&ss.b_upper);
+    DeadBand {
+        a: [engaged, padded_matrix::<N>(&ss.a_gap), engaged],
+        b: [-b_upper, SVector::zeros(), b_upper],
+        c: padded_vector::<N>(&ss.outputs.alpha),
+        s: ss.gap,
+    }
+}
+
+fn advance_fixed<const N: usize>(
+    ss: &StateSpace,
+    state: &mut [f64],
+    duration: f64,
+    rtol: f64,
+    atol: f64,
+) -> Result<Stats, SimulationError> {
+    let system = dead_band::<N>(ss);
+    let mut start = SVector::<f64, N>::zeros();
+    start.rows_mut(0, state.len()).copy_from_slice(state);
+    let region = Band::of(system.c.dot(&start), ss.gap);
+    let outcome = integrate(
+        &system,
+        region,
+        0.0,
+        start,
+        duration,
+        &Options::new(rtol, atol)?,
+        (),
+    )?;
+    state.copy_from_slice(&outcome.x.as_slice()[..state.len()]);
+    Ok(outcome.stats)
+}
+
+/// The aeroelastic system as a [`freeplay_classify::Flow`] for the two-trajectory
+/// Benettin estimate of the largest Lyapunov exponent. A failed step fills the state with
+/// NaN (the estimate then reports it).
+#[derive(Debug, Clone)]
+pub struct AeroFlow<'a> {
+    /// The system.
+    pub state_space: &'a StateSpace,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+}
+
+impl freeplay_classify::Flow for AeroFlow<'_> {
+    fn dim(&self) -> usize {
+        self.state_space.size()
+    }
+
+    fn advance(&mut self, _t: f64, state: &mut [f64], dt: f64) {
+        if advance(self.state_space, state, dt, self.rtol, self.atol).is_err() {
+            state.iter_mut().for_each(|x| *x = f64::NAN);
+        }
+    }
+}
+
 fn padded_matrix<const N: usize>(m: &nalgebra::DMatrix<f64>) -> SMatrix<f64, N, N> {
     let mut out = SMatrix::<f64, N, N>::zeros();
     out.view_mut((0, 0), (m.nrows(), m.ncols())).copy_from(m);
@@ -185,14 +268,7 @@ fn run<const N: usize>(
     options: &SimulationOptions,
 ) -> Result<Simulation, SimulationError> {
     let n = ss.size();
-    let engaged = padded_matrix::<N>(&ss.a_engaged);
-    let b_upper = padded_vector::<N>(&ss.b_upper);
-    let system = DeadBand {
-        a: [engaged, padded_matrix::<N>(&ss.a_gap), engaged],
-        b: [-b_upper, SVector::zeros(), b_upper],
-        c: padded_vector::<N>(&ss.outputs.alpha),
-        s: ss.gap,
-    };
+    let system = dead_band::<N>(ss);
     let start = padded_vector::<N>(x0);
     let rows = [
         padded_vector::<N>(&ss.outputs.alpha),
