@@ -394,4 +394,39 @@ mod tests {
             assert!((&x2 - &x0 * 2.0).norm() < 1e-12 * x2.norm());
         }
     }
+
+    /// The consistency check every user runs: the linear state-space system (Roger RFA,
+    /// modal viscous damping) goes unstable at the p-k flutter speed computed with the
+    /// same viscous damping directly on Q(k). They differ only through the RFA's fit error
+    /// (max 0.13 % rigid, 0.24 % flexible per element): 0.5 % on the speed. Measured:
+    /// rigid K_α = 2400 213.084 vs 213.215 m/s, rigid 800 165.785 vs 165.922, flexible 2400
+    /// 164.778 vs 164.798 (≤ 0.08 %).
+    #[test]
+    fn state_space_flutter_speed_matches_pk() {
+        use crate::flutter::pk::{pk, PkDamping, PkOptions};
+        use crate::flutter::system::{AeroTable, FlutterSystem, Order};
+        for (kind, ka) in [("rigid", 2400), ("rigid", 800), ("flexible", 2400)] {
+            let airfoil = seed(kind, ka);
+            let rfa = airfoil.fit_rfa(0.0).unwrap();
+            let system = FlutterSystem::new(&airfoil, Order::Reduced);
+            let table = AeroTable::new();
+            let options = PkOptions {
+                damping: PkDamping::Viscous,
+                ..PkOptions::default()
+            };
+            let pk_speed = pk(&system, &table, &options)
+                .unwrap()
+                .flutter
+                .unwrap()
+                .speed;
+            let ss_speed = StateSpace::flutter_speed(&airfoil, &rfa, 2.0 * pk_speed, 100)
+                .unwrap()
+                .unwrap();
+            eprintln!("{kind} K_α = {ka}: p-k {pk_speed:.3} m/s, state space {ss_speed:.3} m/s");
+            assert!(
+                (ss_speed - pk_speed).abs() < 5e-3 * pk_speed,
+                "{kind} {ka}: {ss_speed} vs {pk_speed}"
+            );
+        }
+    }
 }
