@@ -47,7 +47,8 @@ pub struct PkOptions {
     pub max_reduced_velocity: f64,
     /// Number of speeds of the default range.
     pub speed_steps: usize,
-    /// Modes tracked (lowest first); `None`: all, at most 6.
+    /// Modes tracked (lowest first); `None`: `reduction.modes` of the model (at most the
+    /// number of coordinates).
     pub modes: Option<usize>,
     /// Structural damping model.
     pub damping: PkDamping,
@@ -223,7 +224,17 @@ impl<'s, 'a> PkSolver<'s, 'a> {
         Ok(out)
     }
 
-    fn roots(&self, speed: f64, k: f64, exact: bool) -> Result<Vec<Root>, ModelError> {
+    /// The roots `p` at `(U, k)` by shift-invert about `shift`: the eigenvalues `μ` of
+    /// `(A − σI)⁻¹` give `p = σ + 1/μ`, so roots near the shift come out with accuracy
+    /// relative to their distance from it, not to `‖A‖` (which the full-order model's
+    /// high bending modes make ~10⁸ times larger than the flutter roots).
+    fn roots(
+        &self,
+        speed: f64,
+        k: f64,
+        exact: bool,
+        shift: Complex64,
+    ) -> Result<Vec<Root>, ModelError> {
         let n = self.system.dofs();
         let q = 0.5 * self.system.air_density() * speed * speed;
         let qk = self.aero(k, exact)?;
@@ -238,12 +249,34 @@ impl<'s, 'a> PkSolver<'s, 'a> {
                 a[(n + i, n + j)] = lower_c[(i, j)];
             }
         }
-        let e = complex_eigen(&a)?;
+        let scale = a.iter().map(|v| v.norm()).fold(0.0, f64::max).max(1.0);
+        let mut sigma = shift;
+        let mut inverse = None;
+        for attempt in 0..4 {
+            let mut shifted = a.clone();
+            for i in 0..2 * n {
+                shifted[(i, i)] -= sigma;
+            }
+            if let Some(inv) = shifted.lu().try_inverse() {
+                if inv.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
+                    inverse = Some(inv);
+                    break;
+                }
+            }
+            // The shift is (numerically) a root: move it slightly.
+            sigma += Complex64::new(1e-7, 1e-7) * scale.sqrt() * (attempt + 1) as f64;
+        }
+        let inverse = inverse.ok_or_else(|| ModelError::Numerical {
+            what: "p-k eigenproblem",
+            detail: "shifted matrix is singular".into(),
+        })?;
+        let e = complex_eigen(&inverse)?;
         Ok(e.values
             .iter()
             .enumerate()
-            .map(|(i, &p)| Root {
-                p,
+            .filter(|(_, mu)| mu.norm() > 0.0)
+            .map(|(i, &mu)| Root {
+                p: sigma + 1.0 / mu,
                 x: e.vectors.column(i).rows(0, n).iter().copied().collect(),
             })
             .collect())
@@ -271,7 +304,7 @@ impl<'s, 'a> PkSolver<'s, 'a> {
                 .unwrap_or_else(|| reference.clone())
         };
         let residual = |k: f64, reference: &Root| -> Result<(f64, Root), ModelError> {
-            let r = pick(self.roots(speed, k, exact)?, reference);
+            let r = pick(self.roots(speed, k, exact, reference.p)?, reference);
             Ok((r.p.im.max(0.0) * b / speed - k, r))
         };
         let mut k0 = guess.p.im.max(0.0) * b / speed;
@@ -353,7 +386,11 @@ pub fn pk_at_mach(
         return Err(ModelError::invalid("speeds", "p-k needs at least 2 speeds"));
     }
     let modes = system.natural_modes()?;
-    let tracked = options.modes.unwrap_or(6).min(system.dofs()).max(1);
+    let tracked = options
+        .modes
+        .unwrap_or(system.airfoil.spec.reduction.modes)
+        .min(system.dofs())
+        .max(1);
     // Largest k of the sweep: the highest tracked mode at the lowest speed, with margin.
     let k_max = 2.0 * modes.frequencies[tracked - 1] * system.semichord() / speeds[0];
     let solver = PkSolver::new(system, table, mach, options, k_max)?;
@@ -391,7 +428,10 @@ pub fn pk_at_mach(
         for j in 0..speeds.len() - 1 {
             let ((ra, oka), (rb, okb)) = (&roots[j], &roots[j + 1]);
             if *oka && *okb && ra.p.re < 0.0 && rb.p.re >= 0.0 {
-                let (u, r) = refine_speed(&solver, (speeds[j], ra), (speeds[j + 1], rb))?;
+                let Some((u, r)) = refine_speed(&solver, (speeds[j], ra), (speeds[j + 1], rb))?
+                else {
+                    continue;
+                };
                 let point = solver.point(u, &r, true);
                 if point.frequency > 1e-6 * omega_ref {
                     crossings.push(FlutterPoint {
@@ -418,20 +458,25 @@ pub fn pk_at_mach(
     })
 }
 
-/// Illinois false position on `Re p(U)/|p|` between `a` (< 0) and `b` (≥ 0).
+/// Illinois false position on `Re p(U)/|p|` between `a` (< 0) and `b` (≥ 0); `None` when
+/// the exact `Q̄(k)` at the ends does not confirm the sign change of the (interpolated)
+/// sweep.
 fn refine_speed(
     solver: &PkSolver,
     a: (f64, &Root),
     b: (f64, &Root),
-) -> Result<(f64, Root), ModelError> {
+) -> Result<Option<(f64, Root)>, ModelError> {
     let f = |r: &Root| r.p.re / r.p.norm().max(f64::MIN_POSITIVE);
     // The sweep may have used interpolated Q̄: re-solve the bracket ends exactly.
     let (mut ua, mut ra) = (a.0, solver.solve_mode(a.0, a.1, true)?.0);
     let (mut ub, mut rb) = (b.0, solver.solve_mode(b.0, b.1, true)?.0);
     let (mut fa, mut fb) = (f(&ra), f(&rb));
     let mut best = (ub, rb.clone());
+    if !(fa < 0.0 && fb >= 0.0) {
+        return Ok(None);
+    }
     if fb == 0.0 {
-        return Ok(best);
+        return Ok(Some(best));
     }
     let mut side = 0;
     for _ in 0..200 {
@@ -473,7 +518,7 @@ fn refine_speed(
             break;
         }
     }
-    Ok(best)
+    Ok(Some(best))
 }
 
 /// The p-k analysis at the model's Mach: fixed, or matched at the flutter speed

@@ -63,7 +63,7 @@ fn rel(a: f64, b: f64) -> f64 {
 /// With the structural damping treated alike (hysteretic `(1 + ig_s)GK` in both), a
 /// neutral p-k root `p = iω` satisfies the V-g equation with `g = g_s`: the two flutter
 /// points coincide up to the root-finding tolerances (1e-11 relative in k and U).
-/// Measured: 8e-13 (Hodges, g_s = 0), 9e-13 (rigid K_α = 2400, DLM, g_s = 0.01), 2.3e-10
+/// Measured: 8e-13 (Hodges, g_s = 0), 2e-15 (rigid K_α = 2400, DLM, g_s = 0.01), 3e-15
 /// (flexible K_α = 2400); 1e-8 bounds the propagated iteration errors. With modal viscous
 /// damping instead p-k is 0.33 % (rigid) and 0.38 % (flexible) lower: the equivalent
 /// hysteretic damping of a viscous mode is 2ζω_f/ω_i, not 2ζ, and g_s = 0.01 moves the
@@ -499,6 +499,33 @@ fn matched_mach_is_consistent() {
     let d = divergence(&system, &table).unwrap().unwrap();
     eprintln!("matched divergence: {:.3} m/s at M {:.5}", d.speed, d.mach);
     assert!((d.mach - d.speed / 340.3).abs() < 1e-6 && d.speed < 465.342);
+}
+
+/// The full-order (18-DOF) p-k with its 36×36 first-order roots: shift-invert keeps the
+/// flutter roots accurate although the high bending modes make ‖A‖ ~10⁸ larger. Same
+/// flutter point as the full-order V-g (measured 3e-11; 1e-8 as above).
+#[test]
+fn pk_full_order_matches_vg() {
+    let airfoil = seed("flexible-ka2400");
+    let table = AeroTable::new();
+    let system = FlutterSystem::new(&airfoil, Order::Full);
+    let v = vg(&system, &table, &VgOptions::default())
+        .unwrap()
+        .flutter
+        .unwrap();
+    let p = pk(&system, &table, &PkOptions::default()).unwrap();
+    let pf = p.flutter.unwrap();
+    eprintln!(
+        "full order: V-g {:.10} p-k {:.10} ({:.1e})",
+        v.speed,
+        pf.speed,
+        rel(pf.speed, v.speed)
+    );
+    assert!(rel(pf.speed, v.speed) < 1e-8);
+    assert!(p
+        .branches
+        .iter()
+        .all(|b| b.points.iter().all(|q| q.converged)));
 }
 
 /// Close frequencies (ω_h/ω_α = 0.95): no branch swapping — along every branch the
