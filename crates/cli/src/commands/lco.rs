@@ -76,6 +76,7 @@ pub fn run(args: &Args) -> Result<()> {
                 "reduced_frequency": p.flutter.map(|f| f.reduced_frequency),
                 "mode": p.flutter.map(|f| f.mode + 1),
                 "stable": p.stable,
+                "divergence_speed": p.divergence.map(|d| d.speed),
             })).collect::<Vec<_>>(),
             "minimum_speed": minimum_speed,
             "minimum": r.minimum.map(|m| json!({
@@ -97,16 +98,19 @@ pub fn run(args: &Args) -> Result<()> {
     );
     println!("linear flutter: {}", flutter_text(linear.as_ref()));
     println!(
-        "{:>10}  {:>8}  {:>11}  {:>11}  {:>8}",
-        "A/s", "N/K_α", "U (m/s)", "f (Hz)", "stable"
+        "{:>10}  {:>8}  {:>11}  {:>11}  {:>8}  {:>11}",
+        "A/s", "N/K_α", "U (m/s)", "f (Hz)", "stable", "U_D (m/s)"
     );
     for p in &r.points {
         let (u, f) = p.flutter.map_or(("—".to_string(), "—".to_string()), |f| {
             (format!("{:.4}", f.speed), format!("{:.4}", f.frequency_hz))
         });
         let stable = p.stable.map_or("—", |s| if s { "yes" } else { "no" });
+        let d = p
+            .divergence
+            .map_or("—".to_string(), |d| format!("{:.4}", d.speed));
         println!(
-            "{:>10.4}  {:>8.4}  {u:>11}  {f:>11}  {stable:>8}",
+            "{:>10.4}  {:>8.4}  {u:>11}  {f:>11}  {stable:>8}  {d:>11}",
             p.amplitude_ratio, p.stiffness_ratio
         );
     }

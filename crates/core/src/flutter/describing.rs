@@ -7,6 +7,7 @@
 //! cycle is stable where its amplitude grows with speed (`dU/dA > 0`): a disturbance that
 //! increases the amplitude moves the section to a stiffer, stable linearization.
 
+use super::divergence::{divergence, Divergence};
 use super::system::{AeroTable, FlutterSystem, Order};
 use super::vg::{vg, FlutterPoint, VgOptions};
 use crate::error::ModelError;
@@ -44,6 +45,9 @@ pub struct LcoPoint {
     pub stiffness_ratio: f64,
     /// The LCO (flutter point of the linearized model); `None`: no flutter in range.
     pub flutter: Option<FlutterPoint>,
+    /// Static divergence of the linearized model (pitch spring `N(A)·K_α`): above it the
+    /// section leaves the gap statically rather than oscillating.
+    pub divergence: Option<Divergence>,
     /// `dU/dA > 0` by finite differences with the neighbouring amplitudes; `None` without
     /// a neighbour with an LCO speed, and at a refined minimum (`dU/dA = 0`).
     pub stable: Option<bool>,
@@ -78,6 +82,7 @@ pub fn lco_at(
         amplitude_ratio,
         stiffness_ratio: ratio,
         flutter: r.flutter,
+        divergence: divergence(&system, table)?,
         stable: None,
     })
 }
