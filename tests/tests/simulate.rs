@@ -79,3 +79,39 @@ fn simulate_bad_arguments_exit_2() {
         assert!(out.stdout.is_empty());
     }
 }
+
+/// The seed's named cases through the binary (issue 6): rigid K_α = 2400 at 180 m/s from
+/// α₀/s = 2 is a symmetric LCO (the seed's Fig. 14 uses α₀/s = 1, which with eq. 21 starts
+/// at rest on the switching surface and here settles on the offset equilibrium, see
+/// `simulate_json_settles_on_offset_equilibrium`); rigid K_α = 800, α₀/s = 1 is periodic
+/// at 200 m/s (period 2) and chaotic at 205 m/s with a positive largest exponent (Figs.
+/// 16–17).
+#[test]
+fn simulate_classifies_the_seed_cases() {
+    let sim = |model: &str, u: &str, a0: &str, extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            model,
+            "--velocity",
+            u,
+            "--a0-ratio",
+            a0,
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        run_json(&args)
+    };
+    let lco = sim("sweeps/models/rigid-ka2400.json", "180", "2", &[]);
+    assert_eq!(lco["class"], "lco", "{lco}");
+    assert_eq!(lco["period"], 1);
+    let f = lco["frequency_hz"].as_f64().unwrap();
+    assert!((100.0..200.0).contains(&f), "{f}");
+    let long = ["--duration", "3", "--transient", "1.5"];
+    let periodic = sim("sweeps/models/rigid-ka800.json", "200", "1", &long);
+    assert_eq!(periodic["class"], "periodic", "{periodic}");
+    assert_eq!(periodic["period"], 2);
+    let chaotic = sim("sweeps/models/rigid-ka800.json", "205", "1", &long);
+    assert_eq!(chaotic["class"], "chaotic", "{chaotic}");
+    assert!(chaotic["period"].is_null());
+    assert!(chaotic["largest_lyapunov"].as_f64().unwrap() > 0.0);
+}
