@@ -1,12 +1,265 @@
-//! `freeplay sweep` (being built).
+//! `freeplay sweep SPEC.json [--out DIR] [--threads N] [--resume] [--shard K/N] [--quiet]`.
+//!
+//! Exit codes: 0 every point classified; 100 + n when n ≥ 1 points of this shard failed
+//! (255 for 155 or more); 2 bad spec or arguments (nothing written); 1 other failures.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 use anyhow::Result;
+use freeplay_sweep::{Counts, MapRow, Observer, RunOptions, Shard, StartInfo, Summary, Sweep};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::input::InputError;
 
 /// Arguments of `freeplay sweep`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The sweep spec (JSON; see sweeps/*.json).
+    pub spec: PathBuf,
+    /// Output directory (a Parquet dataset). Default: results/<name>/.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads. Default: the number of cores.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Skip chunks already in the output directory.
+    #[arg(long)]
+    pub resume: bool,
+    /// Compute only chunks c with c mod N = K (K from 0). Default from
+    /// SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT when set.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Print nothing (the exit code still tells how many points failed).
+    #[arg(long)]
+    pub quiet: bool,
+    /// Seconds between progress lines when stderr is not a terminal.
+    #[arg(long, default_value_t = 10.0, hide = true)]
+    pub log_interval: f64,
+}
 
-/// Not built yet.
-pub fn run(_args: &Args) -> Result<()> {
-    anyhow::bail!("freeplay sweep is not built yet")
+/// Exit code for `failed` failed points (0 when none).
+pub fn exit_code(failed: u64) -> i32 {
+    if failed == 0 {
+        0
+    } else {
+        100 + failed.min(155) as i32
+    }
+}
+
+/// Run the sweep; exits with 100 + n when n points failed.
+pub fn run(args: &Args) -> Result<()> {
+    let sweep = Sweep::load(&args.spec).map_err(|e| InputError(e.to_string()))?;
+    let threads = match args.threads {
+        Some(0) => return Err(InputError("--threads must be ≥ 1".into()).into()),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let shard = match &args.shard {
+        Some(s) => s.parse::<Shard>().map_err(InputError)?,
+        None => Shard::from_slurm(|k| std::env::var(k).ok())
+            .map_err(InputError)?
+            .unwrap_or_default(),
+    };
+    if !(args.log_interval.is_finite() && args.log_interval > 0.0) {
+        return Err(InputError("--log-interval must be > 0".into()).into());
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&sweep.spec.name));
+    let options = RunOptions {
+        out,
+        threads,
+        resume: args.resume,
+        shard,
+    };
+    quiet_worker_panics();
+    let progress = Progress::new(args, &sweep.spec.name);
+    let summary = freeplay_sweep::run(&sweep, &options, &progress).map_err(|e| {
+        if e.is_input() {
+            anyhow::Error::from(InputError(e.to_string()))
+        } else {
+            anyhow::Error::from(e)
+        }
+    })?;
+    progress.finish(&summary, threads);
+    let code = exit_code(summary.failed());
+    if code != 0 {
+        if !args.quiet {
+            eprintln!(
+                "error: {} point(s) failed (status = \"failed\" rows in {})",
+                summary.failed(),
+                summary.out.join("map").display()
+            );
+        }
+        std::process::exit(code);
+    }
+    Ok(())
+}
+
+/// A failing point's panic is recorded in its row: do not also print the default panic
+/// message from the sweep's worker threads.
+fn quiet_worker_panics() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let worker = std::thread::current()
+            .name()
+            .is_some_and(|n| n.starts_with("sweep-"));
+        if !worker {
+            default(info);
+        }
+    }));
+}
+
+enum Mode {
+    Quiet,
+    Bar(ProgressBar),
+    Log {
+        interval: Duration,
+        last: Mutex<Instant>,
+    },
+}
+
+/// The CLI's observer: an indicatif bar on a terminal, periodic lines otherwise.
+struct Progress {
+    name: String,
+    mode: Mode,
+    start: Instant,
+    done: AtomicUsize,
+    total: AtomicUsize,
+    counts: Mutex<Counts>,
+}
+
+impl Progress {
+    fn new(args: &Args, name: &str) -> Progress {
+        let mode = if args.quiet {
+            Mode::Quiet
+        } else if std::io::stderr().is_terminal() {
+            let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{prefix} [{bar:30}] {pos}/{len} points · {per_sec} · ETA {eta} · {msg}",
+                )
+                .expect("valid template")
+                .progress_chars("=> "),
+            );
+            bar.set_prefix(name.to_string());
+            Mode::Bar(bar)
+        } else {
+            Mode::Log {
+                interval: Duration::from_secs_f64(args.log_interval),
+                last: Mutex::new(Instant::now()),
+            }
+        };
+        Progress {
+            name: name.to_string(),
+            mode,
+            start: Instant::now(),
+            done: AtomicUsize::new(0),
+            total: AtomicUsize::new(0),
+            counts: Mutex::new(Counts::default()),
+        }
+    }
+
+    fn line(&self) -> String {
+        let done = self.done.load(Ordering::SeqCst);
+        let total = self.total.load(Ordering::SeqCst);
+        let secs = self.start.elapsed().as_secs_f64();
+        let rate = done as f64 / secs.max(1e-9);
+        let eta = if done > 0 {
+            format!("{:.0} s", (total - done) as f64 / rate)
+        } else {
+            "?".into()
+        };
+        format!(
+            "sweep {}: {done}/{total} points ({:.0} %), {rate:.2} points/s, ETA {eta}; {}",
+            self.name,
+            100.0 * done as f64 / total.max(1) as f64,
+            self.counts.lock().unwrap()
+        )
+    }
+
+    fn finish(&self, s: &Summary, threads: usize) {
+        let secs = s.elapsed.as_secs_f64();
+        let text = format!(
+            "sweep {}: {} points computed in {secs:.2} s ({:.2} points/s on {threads} thread{}), {} skipped; {}; {} ({})",
+            self.name,
+            s.points_computed,
+            s.points_computed as f64 / secs.max(1e-9),
+            if threads == 1 { "" } else { "s" },
+            s.points_skipped,
+            s.counts,
+            s.out.display(),
+            if s.complete { "complete" } else { "incomplete: other shards pending" }
+        );
+        match &self.mode {
+            Mode::Quiet => {}
+            Mode::Bar(bar) => {
+                bar.finish_and_clear();
+                eprintln!("{text}");
+            }
+            Mode::Log { .. } => eprintln!("{text}"),
+        }
+    }
+}
+
+impl Observer for Progress {
+    fn started(&self, info: &StartInfo) {
+        self.total.store(info.points_to_compute, Ordering::SeqCst);
+        *self.counts.lock().unwrap() = info.skipped_counts.clone();
+        let text = format!(
+            "sweep {}: {} points in {} chunks; shard {} has {} chunks, {} on disk ({} points skipped); computing {} points on {} thread{}",
+            info.name,
+            info.total_points,
+            info.total_chunks,
+            info.shard,
+            info.shard_chunks,
+            info.skipped_chunks,
+            info.skipped_points,
+            info.points_to_compute,
+            info.threads,
+            if info.threads == 1 { "" } else { "s" }
+        );
+        match &self.mode {
+            Mode::Quiet => {}
+            Mode::Bar(bar) => {
+                bar.println(text);
+                bar.set_length(info.points_to_compute as u64);
+                bar.set_message(info.skipped_counts.to_string());
+                bar.reset_eta();
+            }
+            Mode::Log { .. } => eprintln!("{text}"),
+        }
+    }
+
+    fn point_done(&self, row: &MapRow) {
+        self.done.fetch_add(1, Ordering::SeqCst);
+        self.counts.lock().unwrap().add(row);
+        match &self.mode {
+            Mode::Quiet => {}
+            Mode::Bar(bar) => {
+                bar.inc(1);
+                bar.set_message(self.counts.lock().unwrap().to_string());
+            }
+            Mode::Log { interval, last } => {
+                let mut last = last.lock().unwrap();
+                if last.elapsed() >= *interval {
+                    *last = Instant::now();
+                    eprintln!("{}", self.line());
+                }
+            }
+        }
+    }
+
+    fn warning(&self, message: &str) {
+        match &self.mode {
+            Mode::Quiet => {}
+            Mode::Bar(bar) => bar.println(format!("warning: {message}")),
+            Mode::Log { .. } => eprintln!("warning: {message}"),
+        }
+    }
 }

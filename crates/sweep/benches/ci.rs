@@ -1,0 +1,68 @@
+//! Points per second of `sweeps/ci.json` on 1 and 2 threads, and the parallel efficiency.
+//!
+//! `cargo bench -p freeplay-sweep --bench ci` (part of `make bench`). Each thread count is
+//! run `FREEPLAY_BENCH_REPEATS` times (default 2) into a fresh temporary directory; the
+//! best wall time counts. The wall time includes the run's serial part (the shared
+//! aerodynamic fit, ~0.15 s, and the chunk files), as in real use.
+//! Efficiency = (points/s on N threads) / (N · points/s on 1 thread).
+
+use std::path::Path;
+use std::time::Instant;
+
+use freeplay_sweep::{run, RunOptions, Shard, Silent, Sweep};
+
+fn main() {
+    // `cargo test --benches` runs benches with no `--bench` flag: do one quick check only.
+    let bench = std::env::args().any(|a| a == "--bench");
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps/ci.json");
+    let sweep = Sweep::load(&spec).expect("sweeps/ci.json");
+    let points = sweep.velocities.len() * sweep.a0_ratios.len();
+    let repeats: usize = std::env::var("FREEPLAY_BENCH_REPEATS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(if bench { 2 } else { 0 });
+    if repeats == 0 {
+        println!("bench ci: skipped (run with `cargo bench`)");
+        return;
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut counts = vec![1, 2];
+    if cores > 2 {
+        counts.push(cores);
+    }
+    let mut rates = Vec::new();
+    for &threads in &counts {
+        let mut best = f64::INFINITY;
+        for r in 0..repeats {
+            let out = std::env::temp_dir().join(format!(
+                "freeplay-bench-ci-{}-{threads}-{r}",
+                std::process::id()
+            ));
+            let _ = std::fs::remove_dir_all(&out);
+            let options = RunOptions {
+                out: out.clone(),
+                threads,
+                resume: false,
+                shard: Shard::default(),
+            };
+            let start = Instant::now();
+            let summary = run(&sweep, &options, &Silent).expect("sweep runs");
+            let secs = start.elapsed().as_secs_f64();
+            assert_eq!(summary.points_computed, points);
+            let _ = std::fs::remove_dir_all(&out);
+            best = best.min(secs);
+        }
+        let rate = points as f64 / best;
+        println!(
+            "bench ci: {points} points on {threads} thread(s): best {best:.3} s of {repeats}, {rate:.2} points/s"
+        );
+        rates.push((threads, rate));
+    }
+    let base = rates[0].1;
+    for &(threads, rate) in &rates[1..] {
+        println!(
+            "bench ci: parallel efficiency on {threads} threads: {:.1} %",
+            100.0 * rate / (threads as f64 * base)
+        );
+    }
+}

@@ -1,0 +1,639 @@
+//! Running a sweep: resume scan, shared aerodynamics, the thread pool, chunk files.
+
+use std::collections::BTreeMap;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
+use std::time::{Duration, Instant};
+
+use freeplay_classify::ResponseClass;
+use freeplay_core::aero::RationalApproximation;
+use freeplay_core::model::MachSpec;
+use freeplay_core::response::{reference_angle, respond, respond_from, Response};
+use freeplay_core::statespace::StateSpace;
+use nalgebra::DVector;
+
+use crate::error::SweepError;
+use crate::output::{
+    keys, part_number, part_path, read_footer, write_atomic, write_bifurcation, write_map,
+    BifurcationRow, Counts, MapRow, Status,
+};
+use crate::plan::{chunks, Branch, Chunk, Shard, Task};
+use crate::spec::{InjectionMode, Kind, Sweep};
+
+/// How to run a sweep.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Output directory.
+    pub out: PathBuf,
+    /// Worker threads (≥ 1).
+    pub threads: usize,
+    /// Skip chunks already on disk.
+    pub resume: bool,
+    /// Which chunks this process computes.
+    pub shard: Shard,
+}
+
+/// What a run is about to do (passed to [`Observer::started`]).
+#[derive(Debug, Clone)]
+pub struct StartInfo {
+    /// Sweep name.
+    pub name: String,
+    /// Grid points of the whole sweep.
+    pub total_points: usize,
+    /// Chunks of the whole sweep.
+    pub total_chunks: usize,
+    /// This process's shard.
+    pub shard: Shard,
+    /// Chunks of this shard.
+    pub shard_chunks: usize,
+    /// Chunks of this shard already on disk and skipped (`--resume`).
+    pub skipped_chunks: usize,
+    /// Points in the skipped chunks.
+    pub skipped_points: usize,
+    /// Their counts.
+    pub skipped_counts: Counts,
+    /// Points to compute now.
+    pub points_to_compute: usize,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+/// The result of a run.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    /// Points computed by this run.
+    pub points_computed: usize,
+    /// Points skipped (already on disk).
+    pub points_skipped: usize,
+    /// Chunk files written.
+    pub chunks_written: usize,
+    /// Counts over this shard's chunks (computed and skipped).
+    pub counts: Counts,
+    /// Wall time of the run.
+    pub elapsed: Duration,
+    /// Whether every chunk of the sweep (all shards) is on disk: `DIR/_SUCCESS` written.
+    pub complete: bool,
+    /// The output directory.
+    pub out: PathBuf,
+}
+
+impl Summary {
+    /// Failed points of this shard (the CLI's exit code).
+    pub fn failed(&self) -> u64 {
+        self.counts.failed
+    }
+}
+
+/// Progress reports from a running sweep. Methods are called from worker threads; the
+/// library prints nothing itself.
+pub trait Observer: Sync {
+    /// Before the first point.
+    fn started(&self, _info: &StartInfo) {}
+    /// After each computed point.
+    fn point_done(&self, _row: &MapRow) {}
+    /// After a chunk's files are on disk.
+    fn chunk_written(&self, _chunk: usize, _points: usize) {}
+    /// Something worth telling the user (a damaged chunk file being recomputed, ...).
+    fn warning(&self, _message: &str) {}
+}
+
+/// An observer that ignores everything.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Silent;
+
+impl Observer for Silent {}
+
+/// The shared per-velocity work: one RFA for a fixed Mach number (or one per velocity
+/// for a matched one) and one state-space system per velocity, built on first use.
+struct Aero<'a> {
+    sweep: &'a Sweep,
+    fixed_rfa: Option<RationalApproximation>,
+    systems: Vec<OnceLock<Result<Arc<StateSpace>, String>>>,
+}
+
+impl<'a> Aero<'a> {
+    fn new(sweep: &'a Sweep) -> Result<Aero<'a>, SweepError> {
+        let fixed_rfa = match sweep.model.aero.mach {
+            MachSpec::Fixed(m) => Some(
+                sweep
+                    .airfoil
+                    .fit_rfa(m)
+                    .map_err(|e| SweepError::Other(format!("aerodynamic fit failed: {e}")))?,
+            ),
+            MachSpec::Matched(_) => None,
+        };
+        Ok(Aero {
+            sweep,
+            fixed_rfa,
+            systems: (0..sweep.velocities.len())
+                .map(|_| OnceLock::new())
+                .collect(),
+        })
+    }
+
+    fn system(&self, vi: usize) -> Result<Arc<StateSpace>, String> {
+        self.systems[vi]
+            .get_or_init(|| {
+                let sweep = self.sweep;
+                let u = sweep.velocities[vi];
+                let matched;
+                let rfa = match &self.fixed_rfa {
+                    Some(r) => r,
+                    None => {
+                        matched = sweep
+                            .airfoil
+                            .fit_rfa(sweep.airfoil.mach_at(u))
+                            .map_err(|e| format!("aerodynamic fit at U = {u}: {e}"))?;
+                        &matched
+                    }
+                };
+                StateSpace::new(&sweep.airfoil, rfa, u, sweep.model.gap_rad())
+                    .map(Arc::new)
+                    .map_err(|e| format!("state space at U = {u}: {e}"))
+            })
+            .clone()
+    }
+}
+
+/// One computed point.
+struct PointResult {
+    row: MapRow,
+    poincare: Vec<f64>,
+    final_state: Option<DVector<f64>>,
+}
+
+struct Runner<'a> {
+    sweep: &'a Sweep,
+    aero: Aero<'a>,
+    bifurcation: bool,
+}
+
+impl Runner<'_> {
+    fn task(&self, task: &Task, observer: &dyn Observer) -> (Vec<MapRow>, Vec<BifurcationRow>) {
+        let mut rows = Vec::with_capacity(task.points.len());
+        let mut bif = Vec::new();
+        let mut state: Option<DVector<f64>> = None;
+        for &(vi, ai) in &task.points {
+            let result = self.point(vi, ai, task.branch, state.take().as_ref());
+            if task.branch != Branch::None
+                && result.row.status == Status::Ok
+                && result.row.class != Some(ResponseClass::Divergent)
+            {
+                // Follow the branch; after a failure or divergence the next speed starts
+                // again from the seed's initial condition.
+                state = result.final_state;
+            }
+            if self.bifurcation && result.row.status == Status::Ok {
+                bif.extend(result.poincare.iter().map(|&alpha_ratio| BifurcationRow {
+                    velocity: result.row.velocity,
+                    a0_ratio: result.row.a0_ratio,
+                    branch: task.branch,
+                    alpha_ratio,
+                }));
+            }
+            observer.point_done(&result.row);
+            rows.push(result.row);
+        }
+        (rows, bif)
+    }
+
+    fn point(
+        &self,
+        vi: usize,
+        ai: usize,
+        branch: Branch,
+        from: Option<&DVector<f64>>,
+    ) -> PointResult {
+        let sweep = self.sweep;
+        let velocity = sweep.velocities[vi];
+        let a0_ratio = sweep.a0_ratios[ai];
+        let injection = sweep.injection(velocity, a0_ratio);
+        let start = Instant::now();
+        let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Response, String> {
+            match injection {
+                Some(InjectionMode::Panic) => {
+                    panic!("injected panic (test hook) at U = {velocity}, a0/s = {a0_ratio}")
+                }
+                Some(InjectionMode::Error) => {
+                    return Err("injected error (test hook)".to_string());
+                }
+                _ => {}
+            }
+            let ss = self.aero.system(vi)?;
+            let mut response = match from {
+                Some(x0) => respond_from(&ss, x0, a0_ratio * reference_angle(&ss), &sweep.options),
+                None => respond(&sweep.airfoil, &ss, a0_ratio, &sweep.options),
+            }
+            .map_err(|e| e.to_string())?;
+            if injection == Some(InjectionMode::Nan) {
+                response.pitch_amplitude_ratio = f64::NAN;
+            }
+            Ok(response)
+        }));
+        let elapsed_s = start.elapsed().as_secs_f64();
+        let mut row = MapRow {
+            velocity,
+            a0_ratio,
+            branch: self.bifurcation.then_some(branch),
+            class: None,
+            period: None,
+            pitch_amplitude_ratio: None,
+            frequency_hz: None,
+            largest_lyapunov: None,
+            status: Status::Failed,
+            error: None,
+            steps: None,
+            switches: None,
+            note: None,
+            elapsed_s,
+        };
+        let response = match outcome {
+            Ok(Ok(r)) => r,
+            Ok(Err(e)) => {
+                row.error = Some(e);
+                return PointResult {
+                    row,
+                    poincare: Vec::new(),
+                    final_state: None,
+                };
+            }
+            Err(payload) => {
+                let message = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "non-string panic payload".into());
+                row.error = Some(format!("panic: {message}"));
+                return PointResult {
+                    row,
+                    poincare: Vec::new(),
+                    final_state: None,
+                };
+            }
+        };
+        let finite = |v: f64, name: &str, bad: &mut Vec<String>| {
+            if v.is_finite() {
+                Some(v)
+            } else {
+                bad.push(format!("{name} = {v}"));
+                None
+            }
+        };
+        let mut bad = Vec::new();
+        row.pitch_amplitude_ratio = finite(
+            response.pitch_amplitude_ratio,
+            "pitch_amplitude_ratio",
+            &mut bad,
+        );
+        row.frequency_hz = response
+            .frequency_hz
+            .and_then(|f| finite(f, "frequency_hz", &mut bad));
+        row.largest_lyapunov = response
+            .classification
+            .as_ref()
+            .and_then(|c| c.largest_lyapunov)
+            .and_then(|l| finite(l, "largest_lyapunov", &mut bad));
+        if response.poincare.iter().any(|p| !p.is_finite()) {
+            bad.push("a section point is not finite".into());
+        }
+        let stats = &response.simulation.stats;
+        row.steps = Some(stats.steps as i64);
+        row.switches = Some(stats.switches as i64);
+        row.period = response.period.map(|p| p as i32);
+        row.note = Some(response.note.clone());
+        match response.class {
+            _ if !bad.is_empty() => {
+                row.error = Some(format!("non-finite result: {}", bad.join(", ")))
+            }
+            None => row.error = Some(format!("unclassified: {}", response.note)),
+            Some(c) => {
+                row.class = Some(c);
+                row.status = Status::Ok;
+            }
+        }
+        PointResult {
+            row,
+            poincare: response.poincare,
+            final_state: Some(response.simulation.final_state),
+        }
+    }
+}
+
+/// State of a chunk being computed.
+struct Slot {
+    results: Vec<Option<(Vec<MapRow>, Vec<BifurcationRow>)>>,
+    remaining: usize,
+}
+
+/// An existing chunk file: its counts when readable and of this sweep.
+enum Existing {
+    Valid(Counts),
+    Damaged(String),
+}
+
+/// Scan `DIR/<table>/` for chunk files; any of another sweep is an input error.
+fn scan(
+    dir: &Path,
+    table: &str,
+    sweep: &Sweep,
+    chunk_count: usize,
+) -> Result<BTreeMap<usize, Existing>, SweepError> {
+    let mut found = BTreeMap::new();
+    let path = dir.join(table);
+    let entries = match std::fs::read_dir(&path) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(found),
+        Err(e) => return Err(SweepError::io(format!("reading {}", path.display()), e)),
+    };
+    for entry in entries {
+        let entry = entry.map_err(|e| SweepError::io(format!("reading {}", path.display()), e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(n) = part_number(&name) else {
+            continue;
+        };
+        let file = entry.path();
+        let foreign = |why: String| {
+            SweepError::Input(format!(
+                "{} holds chunks of another sweep ({}: {why}); use another --out or remove it",
+                dir.display(),
+                file.display()
+            ))
+        };
+        match read_footer(&file) {
+            Ok((kv, _)) => {
+                let fp = kv.get(keys::FINGERPRINT).map(String::as_str);
+                if fp != Some(sweep.fingerprint.as_str()) {
+                    return Err(foreign(format!(
+                        "spec fingerprint {} ≠ {}",
+                        fp.unwrap_or("none"),
+                        sweep.fingerprint
+                    )));
+                }
+                if n >= chunk_count {
+                    return Err(foreign(format!(
+                        "chunk {n} beyond the sweep's {chunk_count}"
+                    )));
+                }
+                let counts = kv.get(keys::COUNTS).and_then(|c| Counts::from_json(c));
+                found.insert(
+                    n,
+                    match counts {
+                        Some(c) => Existing::Valid(c),
+                        None => Existing::Damaged("no counts in its metadata".into()),
+                    },
+                );
+            }
+            Err(e) => {
+                found.insert(n, Existing::Damaged(e.to_string()));
+            }
+        }
+    }
+    Ok(found)
+}
+
+/// Run (or resume) `sweep` into `options.out`.
+///
+/// Errors: [`SweepError::Input`] when the directory holds another sweep (nothing is
+/// written then); I/O or Parquet errors when writing fails (chunks already renamed stay).
+/// Failed points are not errors: they are `status = "failed"` rows, counted in the summary.
+pub fn run(
+    sweep: &Sweep,
+    options: &RunOptions,
+    observer: &dyn Observer,
+) -> Result<Summary, SweepError> {
+    let started = Instant::now();
+    let out = &options.out;
+    let threads = options.threads.max(1);
+    let all = chunks(sweep);
+    let bifurcation = sweep.spec.kind == Kind::Bifurcation;
+    let tables: &[&str] = if bifurcation {
+        &["map", "bifurcation"]
+    } else {
+        &["map"]
+    };
+    let mut existing = Vec::new();
+    for table in tables {
+        existing.push(scan(out, table, sweep, all.len())?);
+    }
+    // A chunk is done when all its tables are valid files of this sweep.
+    let done = |c: usize| -> Option<Counts> {
+        let mut counts = None;
+        for (t, found) in existing.iter().enumerate() {
+            match found.get(&c) {
+                Some(Existing::Valid(k)) => {
+                    if t == 0 {
+                        counts = Some(k.clone());
+                    }
+                }
+                _ => return None,
+            }
+        }
+        counts
+    };
+    let mut pending: Vec<&Chunk> = Vec::new();
+    let mut skipped_counts = Counts::default();
+    let mut skipped_chunks = 0;
+    let mut skipped_points = 0;
+    let mut warnings = Vec::new();
+    for chunk in all.iter().filter(|c| options.shard.owns(c.index)) {
+        match done(chunk.index).filter(|_| options.resume) {
+            Some(counts) => {
+                skipped_counts.merge(&counts);
+                skipped_chunks += 1;
+                skipped_points += chunk.points();
+            }
+            None => {
+                if options.resume {
+                    for found in &existing {
+                        if let Some(Existing::Damaged(why)) = found.get(&chunk.index) {
+                            warnings.push(format!(
+                                "chunk {} is damaged ({why}); computing it again",
+                                chunk.index
+                            ));
+                        }
+                    }
+                }
+                pending.push(chunk);
+            }
+        }
+    }
+    let aero = Aero::new(sweep)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("sweep-{i}"))
+        .build()
+        .map_err(|e| SweepError::Other(format!("thread pool: {e}")))?;
+
+    // Nothing is written before this point.
+    for table in tables {
+        let dir = out.join(table);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| SweepError::io(format!("creating {}", dir.display()), e))?;
+        if let Ok(entries) = std::fs::read_dir(&dir) {
+            // Temporary files left by a killed run of our chunks.
+            for entry in entries.flatten() {
+                let name = entry.file_name().to_string_lossy().into_owned();
+                let stale = name.strip_prefix('.').and_then(|n| {
+                    let (part, rest) = n.split_once(".parquet.")?;
+                    let c = part_number(&format!("{part}.parquet"))?;
+                    rest.ends_with(".tmp").then_some(c)
+                });
+                if stale.is_some_and(|c| pending.iter().any(|p| p.index == c)) {
+                    let _ = std::fs::remove_file(entry.path());
+                }
+            }
+        }
+    }
+    let success = out.join("_SUCCESS");
+    if !pending.is_empty() && success.exists() {
+        std::fs::remove_file(&success)
+            .map_err(|e| SweepError::io(format!("removing {}", success.display()), e))?;
+    }
+
+    let info = StartInfo {
+        name: sweep.spec.name.clone(),
+        total_points: all.iter().map(Chunk::points).sum(),
+        total_chunks: all.len(),
+        shard: options.shard,
+        shard_chunks: skipped_chunks + pending.len(),
+        skipped_chunks,
+        skipped_points,
+        skipped_counts: skipped_counts.clone(),
+        points_to_compute: pending.iter().map(|c| c.points()).sum(),
+        threads,
+    };
+    observer.started(&info);
+    for w in &warnings {
+        observer.warning(w);
+    }
+
+    let runner = Runner {
+        sweep,
+        aero,
+        bifurcation,
+    };
+    let work: Vec<(usize, usize)> = pending
+        .iter()
+        .enumerate()
+        .flat_map(|(s, c)| (0..c.tasks.len()).map(move |t| (s, t)))
+        .collect();
+    let slots: Vec<Mutex<Slot>> = pending
+        .iter()
+        .map(|c| {
+            Mutex::new(Slot {
+                results: vec![None; c.tasks.len()],
+                remaining: c.tasks.len(),
+            })
+        })
+        .collect();
+    let next = AtomicUsize::new(0);
+    let abort = AtomicBool::new(false);
+    let failure: Mutex<Option<SweepError>> = Mutex::new(None);
+    let counts = Mutex::new(skipped_counts);
+    let written = AtomicUsize::new(0);
+    let metadata_base = vec![
+        (
+            keys::VERSION.to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+        (keys::SPEC.to_string(), sweep.spec_json.clone()),
+        (keys::MODEL.to_string(), sweep.model_json.clone()),
+        (keys::FINGERPRINT.to_string(), sweep.fingerprint.clone()),
+        (keys::CHUNKS.to_string(), all.len().to_string()),
+    ];
+    let write_chunk = |chunk: &Chunk, results: Vec<(Vec<MapRow>, Vec<BifurcationRow>)>| {
+        let mut map_rows = Vec::new();
+        let mut bif_rows = Vec::new();
+        for (m, b) in results {
+            map_rows.extend(m);
+            bif_rows.extend(b);
+        }
+        let mut chunk_counts = Counts::default();
+        for r in &map_rows {
+            chunk_counts.add(r);
+        }
+        let mut metadata = metadata_base.clone();
+        metadata.push((keys::CHUNK.to_string(), chunk.index.to_string()));
+        metadata.push((keys::COUNTS.to_string(), chunk_counts.to_json().to_string()));
+        // The map file last: a chunk whose map file exists is complete (resume checks all).
+        if bifurcation {
+            write_bifurcation(
+                &part_path(out, "bifurcation", chunk.index),
+                &bif_rows,
+                &metadata,
+            )?;
+        }
+        write_map(
+            &part_path(out, "map", chunk.index),
+            &map_rows,
+            bifurcation,
+            &metadata,
+        )?;
+        counts.lock().unwrap().merge(&chunk_counts);
+        written.fetch_add(1, Ordering::SeqCst);
+        observer.chunk_written(chunk.index, map_rows.len());
+        Ok::<(), SweepError>(())
+    };
+    let worker = || loop {
+        if abort.load(Ordering::SeqCst) {
+            break;
+        }
+        let i = next.fetch_add(1, Ordering::SeqCst);
+        let Some(&(s, t)) = work.get(i) else {
+            break;
+        };
+        let chunk = pending[s];
+        let result = runner.task(&chunk.tasks[t], observer);
+        let complete = {
+            let mut slot = slots[s].lock().unwrap();
+            slot.results[t] = Some(result);
+            slot.remaining -= 1;
+            (slot.remaining == 0).then(|| {
+                slot.results
+                    .iter_mut()
+                    .map(|r| r.take().expect("every task of the chunk is done"))
+                    .collect::<Vec<_>>()
+            })
+        };
+        if let Some(results) = complete {
+            if let Err(e) = write_chunk(chunk, results) {
+                abort.store(true, Ordering::SeqCst);
+                failure.lock().unwrap().get_or_insert(e);
+            }
+        }
+    };
+    pool.scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|_| worker());
+        }
+    });
+    if let Some(e) = failure.into_inner().unwrap() {
+        return Err(e);
+    }
+
+    // Complete when every chunk of every shard is on disk.
+    let complete = all
+        .iter()
+        .all(|c| tables.iter().all(|t| part_path(out, t, c.index).exists()));
+    if complete {
+        let summary = serde_json::json!({
+            "name": sweep.spec.name,
+            "fingerprint": sweep.fingerprint,
+            "version": env!("CARGO_PKG_VERSION"),
+            "chunks": all.len(),
+            "points": info.total_points,
+        });
+        write_atomic(&success, &format!("{summary}\n"))?;
+    }
+    Ok(Summary {
+        points_computed: info.points_to_compute,
+        points_skipped: skipped_points,
+        chunks_written: written.into_inner(),
+        counts: counts.into_inner().unwrap(),
+        elapsed: started.elapsed(),
+        complete,
+        out: out.clone(),
+    })
+}

@@ -1,0 +1,57 @@
+//! Errors of the sweep engine.
+
+use thiserror::Error;
+
+/// What went wrong.
+#[derive(Debug, Error)]
+pub enum SweepError {
+    /// Bad user input (spec, model, arguments, an output directory holding another sweep):
+    /// the message names the field. Nothing has been written.
+    #[error("{0}")]
+    Input(String),
+    /// Reading or writing the dataset failed.
+    #[error("{context}: {source}")]
+    Io {
+        /// What was being done.
+        context: String,
+        /// The error.
+        source: std::io::Error,
+    },
+    /// Writing or reading Parquet failed.
+    #[error("{context}: {message}")]
+    Parquet {
+        /// What was being done.
+        context: String,
+        /// The error.
+        message: String,
+    },
+    /// Shared set-up (aerodynamic fit) failed.
+    #[error("{0}")]
+    Other(String),
+}
+
+impl SweepError {
+    /// A bad spec field: `field message`.
+    pub fn spec(field: &str, message: String) -> SweepError {
+        if message.is_empty() {
+            SweepError::Input(field.to_string())
+        } else if message.starts_with(':') {
+            SweepError::Input(format!("{field}{message}"))
+        } else {
+            SweepError::Input(format!("{field}: {message}"))
+        }
+    }
+
+    /// An I/O error with context.
+    pub fn io(context: impl Into<String>, source: std::io::Error) -> SweepError {
+        SweepError::Io {
+            context: context.into(),
+            source,
+        }
+    }
+
+    /// Whether this is bad input (exit code 2 in the CLI).
+    pub fn is_input(&self) -> bool {
+        matches!(self, SweepError::Input(_))
+    }
+}

@@ -1,0 +1,50 @@
+//! # freeplay-sweep
+//!
+//! The parallel sweep engine of freeplay: stability parameter maps (class of the response
+//! over a velocity × α₀/s grid) and bifurcation diagrams (α/s at α̇ = 0 after the transient
+//! against velocity), written as a Parquet dataset that DuckDB, polars and
+//! `pyarrow.dataset` read as a whole.
+//!
+//! - [`spec`]: sweep specs (`sweeps/*.json`), validated with the field named in errors.
+//! - [`plan`]: grid points → tasks → chunks, and `--shard K/N`'s deterministic subset.
+//! - [`engine`]: the run: resume scan, one aerodynamic fit and one state-space system per
+//!   velocity shared by all its points, a local rayon pool pulling tasks in order, each
+//!   point isolated (`catch_unwind`) so a failure becomes a `status = "failed"` row.
+//! - [`output`]: the dataset layout, the schema and the atomic chunk files.
+//!
+//! Rows depend on the spec only: the same for any thread count, shard count or resume
+//! history, except `elapsed_s`.
+//!
+//! ```no_run
+//! use freeplay_sweep::{run, RunOptions, Shard, Silent, Sweep};
+//! let sweep = Sweep::load("sweeps/ci.json".as_ref()).unwrap();
+//! let options = RunOptions {
+//!     out: "results/ci".into(),
+//!     threads: 2,
+//!     resume: false,
+//!     shard: Shard::default(),
+//! };
+//! let summary = run(&sweep, &options, &Silent).unwrap();
+//! println!("{} points, {}", summary.points_computed, summary.counts);
+//! ```
+//!
+//! ## Test hook
+//! A spec may list `"inject_failures": [{"velocity": U, "a0_ratio": R, "mode": M}]` with
+//! `M` one of `"panic"` (the point's computation panics), `"error"` (its integration
+//! returns an error) or `"nan"` (its result holds a NaN). Used by the fault-isolation
+//! tests; every listed point must be a grid point.
+
+pub mod engine;
+pub mod error;
+pub mod output;
+pub mod plan;
+pub mod spec;
+
+pub use engine::{run, Observer, RunOptions, Silent, StartInfo, Summary};
+pub use error::SweepError;
+pub use output::{class_name, BifurcationRow, Counts, MapRow, Status};
+pub use plan::{Branch, Shard};
+pub use spec::{Follow, Kind, Sweep, SweepSpec};
+
+/// The program version written into every chunk file.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,511 @@
+//! The Parquet dataset: rows, chunk files (written atomically) and their footers.
+//!
+//! Layout of an output directory `DIR`:
+//! - `DIR/map/part-NNNNN.parquet`: one row per grid point ([`MapRow`]);
+//! - `DIR/bifurcation/part-NNNNN.parquet` (bifurcation kind): one row per α at α̇ = 0
+//!   after the transient ([`BifurcationRow`]);
+//! - `DIR/_SUCCESS` once every chunk of the sweep is on disk.
+//!
+//! A chunk file is written to `.part-NNNNN.parquet.<pid>.tmp` in the same directory,
+//! fsynced, renamed to its final name and the directory fsynced: a reader (or `--resume`)
+//! never sees a partial file under a `.parquet` name, and dataset readers skip the
+//! temporary names (leading `.`, other suffix).
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use freeplay_classify::ResponseClass;
+use parquet::basic::{Compression, ZstdLevel};
+use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int32Type, Int64Type};
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use parquet::file::reader::{FileReader, SerializedFileReader};
+use parquet::file::writer::SerializedFileWriter;
+use parquet::schema::parser::parse_message_type;
+
+use crate::error::SweepError;
+use crate::plan::Branch;
+
+/// Key–value metadata keys of every chunk file.
+pub mod keys {
+    /// Program version (`freeplay-sweep` crate version).
+    pub const VERSION: &str = "freeplay.version";
+    /// The resolved sweep spec, JSON.
+    pub const SPEC: &str = "freeplay.spec";
+    /// The model, JSON.
+    pub const MODEL: &str = "freeplay.model";
+    /// Hash of the resolved spec: all chunks of one sweep have the same one.
+    pub const FINGERPRINT: &str = "freeplay.fingerprint";
+    /// This chunk's number.
+    pub const CHUNK: &str = "freeplay.chunk";
+    /// Number of chunks of the sweep.
+    pub const CHUNKS: &str = "freeplay.chunks";
+    /// Rows per class and failed rows of this chunk, JSON object.
+    pub const COUNTS: &str = "freeplay.counts";
+}
+
+/// Whether a point's response was computed and classified.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Classified.
+    Ok,
+    /// Failed: integration error, NaN, panic, or no class (see `error`).
+    Failed,
+}
+
+impl Status {
+    /// `"ok"` or `"failed"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Failed => "failed",
+        }
+    }
+}
+
+/// The lowercase class name (`"damped"`, `"lco"`, ...).
+pub fn class_name(class: ResponseClass) -> &'static str {
+    match class {
+        ResponseClass::Damped => "damped",
+        ResponseClass::Lco => "lco",
+        ResponseClass::Periodic => "periodic",
+        ResponseClass::Chaotic => "chaotic",
+        ResponseClass::Divergent => "divergent",
+    }
+}
+
+/// One grid point of `DIR/map/`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapRow {
+    /// Airspeed, m/s.
+    pub velocity: f64,
+    /// α₀/s.
+    pub a0_ratio: f64,
+    /// Bifurcation kind only: `none`, `up` or `down`.
+    pub branch: Option<Branch>,
+    /// The class (`None` when failed).
+    pub class: Option<ResponseClass>,
+    /// Period n of a periodic orbit.
+    pub period: Option<i32>,
+    /// max |α|/s after the transient.
+    pub pitch_amplitude_ratio: Option<f64>,
+    /// Dominant frequency, Hz (`None` at rest or diverged).
+    pub frequency_hz: Option<f64>,
+    /// Largest Lyapunov exponent, 1/s, when the classifier estimated it.
+    pub largest_lyapunov: Option<f64>,
+    /// `ok` or `failed`.
+    pub status: Status,
+    /// Why it failed.
+    pub error: Option<String>,
+    /// Integrator steps.
+    pub steps: Option<i64>,
+    /// Freeplay boundary crossings.
+    pub switches: Option<i64>,
+    /// The classifier's reason for the class.
+    pub note: Option<String>,
+    /// Wall time of this point, s: the only column that differs between runs.
+    pub elapsed_s: f64,
+}
+
+/// One α at α̇ = 0 after the transient, of `DIR/bifurcation/`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BifurcationRow {
+    /// Airspeed, m/s.
+    pub velocity: f64,
+    /// α₀/s of the branch (the initial condition of its first speed).
+    pub a0_ratio: f64,
+    /// `none`, `up` or `down`.
+    pub branch: Branch,
+    /// α/s at α̇ = 0.
+    pub alpha_ratio: f64,
+}
+
+/// Rows per class plus failed rows.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Per class name.
+    pub classes: BTreeMap<String, u64>,
+    /// `status = "failed"` rows.
+    pub failed: u64,
+}
+
+impl Counts {
+    /// Count one row.
+    pub fn add(&mut self, row: &MapRow) {
+        if row.status == Status::Failed {
+            self.failed += 1;
+        } else if let Some(c) = row.class {
+            *self.classes.entry(class_name(c).to_string()).or_default() += 1;
+        }
+    }
+
+    /// Add another count.
+    pub fn merge(&mut self, other: &Counts) {
+        for (k, v) in &other.classes {
+            *self.classes.entry(k.clone()).or_default() += v;
+        }
+        self.failed += other.failed;
+    }
+
+    /// Total rows.
+    pub fn total(&self) -> u64 {
+        self.classes.values().sum::<u64>() + self.failed
+    }
+
+    /// As JSON: `{"damped": 3, ..., "failed": 0}`.
+    pub fn to_json(&self) -> serde_json::Value {
+        let mut m = serde_json::Map::new();
+        for (k, v) in &self.classes {
+            m.insert(k.clone(), (*v).into());
+        }
+        m.insert("failed".into(), self.failed.into());
+        serde_json::Value::Object(m)
+    }
+
+    /// From [`Counts::to_json`]'s text.
+    pub fn from_json(text: &str) -> Option<Counts> {
+        let v: serde_json::Value = serde_json::from_str(text).ok()?;
+        let mut counts = Counts::default();
+        for (k, n) in v.as_object()? {
+            let n = n.as_u64()?;
+            if k == "failed" {
+                counts.failed = n;
+            } else {
+                counts.classes.insert(k.clone(), n);
+            }
+        }
+        Some(counts)
+    }
+}
+
+impl std::fmt::Display for Counts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for (k, v) in &self.classes {
+            write!(f, "{k} {v}, ")?;
+        }
+        write!(f, "failed {}", self.failed)
+    }
+}
+
+/// The map table's Parquet schema (`with_branch` for the bifurcation kind).
+pub fn map_schema(with_branch: bool) -> String {
+    format!(
+        "message map {{
+  REQUIRED DOUBLE velocity;
+  REQUIRED DOUBLE a0_ratio;{}
+  OPTIONAL BYTE_ARRAY class (STRING);
+  OPTIONAL INT32 period;
+  OPTIONAL DOUBLE pitch_amplitude_ratio;
+  OPTIONAL DOUBLE frequency_hz;
+  OPTIONAL DOUBLE largest_lyapunov;
+  REQUIRED BYTE_ARRAY status (STRING);
+  OPTIONAL BYTE_ARRAY error (STRING);
+  OPTIONAL INT64 steps;
+  OPTIONAL INT64 switches;
+  OPTIONAL BYTE_ARRAY note (STRING);
+  REQUIRED DOUBLE elapsed_s;
+}}",
+        if with_branch {
+            "\n  REQUIRED BYTE_ARRAY branch (STRING);"
+        } else {
+            ""
+        }
+    )
+}
+
+/// The bifurcation table's Parquet schema.
+pub const BIFURCATION_SCHEMA: &str = "message bifurcation {
+  REQUIRED DOUBLE velocity;
+  REQUIRED DOUBLE a0_ratio;
+  REQUIRED BYTE_ARRAY branch (STRING);
+  REQUIRED DOUBLE alpha_ratio;
+}";
+
+/// One column's values, in schema order.
+enum Column {
+    F64(Vec<Option<f64>>),
+    I32(Vec<Option<i32>>),
+    I64(Vec<Option<i64>>),
+    Str(Vec<Option<String>>),
+}
+
+fn levels<T: Clone>(values: &[Option<T>]) -> (Vec<T>, Vec<i16>) {
+    let present = values.iter().flatten().cloned().collect();
+    let defs = values.iter().map(|v| i16::from(v.is_some())).collect();
+    (present, defs)
+}
+
+fn parquet_error(context: &str) -> impl Fn(parquet::errors::ParquetError) -> SweepError + '_ {
+    move |e| SweepError::Parquet {
+        context: context.to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// Write `columns` (in the schema's order) to `path` atomically with `metadata`.
+fn write_file(
+    path: &Path,
+    schema: &str,
+    columns: Vec<Column>,
+    metadata: &[(String, String)],
+) -> Result<(), SweepError> {
+    let context = format!("writing {}", path.display());
+    let perr = parquet_error(&context);
+    let schema = Arc::new(parse_message_type(schema).map_err(&perr)?);
+    let props = WriterProperties::builder()
+        .set_compression(Compression::ZSTD(ZstdLevel::try_new(3).map_err(&perr)?))
+        .set_created_by(format!(
+            "freeplay-sweep version {}",
+            env!("CARGO_PKG_VERSION")
+        ))
+        .set_key_value_metadata(Some(
+            metadata
+                .iter()
+                .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+                .collect(),
+        ))
+        .build();
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("part.parquet");
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let file = File::create(&tmp).map_err(|e| SweepError::io(context.clone(), e))?;
+    let mut writer = SerializedFileWriter::new(file, schema, Arc::new(props)).map_err(&perr)?;
+    let mut group = writer.next_row_group().map_err(&perr)?;
+    let mut columns = columns.into_iter();
+    while let Some(mut col) = group.next_column().map_err(&perr)? {
+        let data = columns
+            .next()
+            .ok_or_else(|| SweepError::Other(format!("{context}: too few columns")))?;
+        match data {
+            Column::F64(v) => {
+                let (present, defs) = levels(&v);
+                let w = col.typed::<DoubleType>();
+                let optional = w.get_descriptor().max_def_level() > 0;
+                w.write_batch(&present, optional.then_some(&defs[..]), None)
+                    .map_err(&perr)?;
+            }
+            Column::I32(v) => {
+                let (present, defs) = levels(&v);
+                let w = col.typed::<Int32Type>();
+                let optional = w.get_descriptor().max_def_level() > 0;
+                w.write_batch(&present, optional.then_some(&defs[..]), None)
+                    .map_err(&perr)?;
+            }
+            Column::I64(v) => {
+                let (present, defs) = levels(&v);
+                let w = col.typed::<Int64Type>();
+                let optional = w.get_descriptor().max_def_level() > 0;
+                w.write_batch(&present, optional.then_some(&defs[..]), None)
+                    .map_err(&perr)?;
+            }
+            Column::Str(v) => {
+                let (present, defs) = levels(&v);
+                let present: Vec<ByteArray> = present
+                    .iter()
+                    .map(|s| ByteArray::from(s.as_str()))
+                    .collect();
+                let w = col.typed::<ByteArrayType>();
+                let optional = w.get_descriptor().max_def_level() > 0;
+                w.write_batch(&present, optional.then_some(&defs[..]), None)
+                    .map_err(&perr)?;
+            }
+        }
+        col.close().map_err(&perr)?;
+    }
+    group.close().map_err(&perr)?;
+    let mut file = writer.into_inner().map_err(&perr)?;
+    file.flush()
+        .map_err(|e| SweepError::io(context.clone(), e))?;
+    file.sync_all()
+        .map_err(|e| SweepError::io(context.clone(), e))?;
+    drop(file);
+    std::fs::rename(&tmp, path).map_err(|e| SweepError::io(context.clone(), e))?;
+    sync_dir(dir).map_err(|e| SweepError::io(context.clone(), e))
+}
+
+/// fsync a directory so a rename in it is durable.
+pub fn sync_dir(dir: &Path) -> std::io::Result<()> {
+    File::open(dir)?.sync_all()
+}
+
+/// Write a chunk's map rows to `path` atomically.
+pub fn write_map(
+    path: &Path,
+    rows: &[MapRow],
+    with_branch: bool,
+    metadata: &[(String, String)],
+) -> Result<(), SweepError> {
+    let f = |g: fn(&MapRow) -> Option<f64>| Column::F64(rows.iter().map(g).collect());
+    let s = |g: fn(&MapRow) -> Option<String>| Column::Str(rows.iter().map(g).collect());
+    let mut columns = vec![f(|r| Some(r.velocity)), f(|r| Some(r.a0_ratio))];
+    if with_branch {
+        columns.push(s(|r| {
+            Some(r.branch.unwrap_or(Branch::None).as_str().into())
+        }));
+    }
+    columns.extend([
+        s(|r| r.class.map(|c| class_name(c).into())),
+        Column::I32(rows.iter().map(|r| r.period).collect()),
+        f(|r| r.pitch_amplitude_ratio),
+        f(|r| r.frequency_hz),
+        f(|r| r.largest_lyapunov),
+        s(|r| Some(r.status.as_str().into())),
+        s(|r| r.error.clone()),
+        Column::I64(rows.iter().map(|r| r.steps).collect()),
+        Column::I64(rows.iter().map(|r| r.switches).collect()),
+        s(|r| r.note.clone()),
+        f(|r| Some(r.elapsed_s)),
+    ]);
+    write_file(path, &map_schema(with_branch), columns, metadata)
+}
+
+/// Write a chunk's bifurcation rows to `path` atomically.
+pub fn write_bifurcation(
+    path: &Path,
+    rows: &[BifurcationRow],
+    metadata: &[(String, String)],
+) -> Result<(), SweepError> {
+    let columns = vec![
+        Column::F64(rows.iter().map(|r| Some(r.velocity)).collect()),
+        Column::F64(rows.iter().map(|r| Some(r.a0_ratio)).collect()),
+        Column::Str(
+            rows.iter()
+                .map(|r| Some(r.branch.as_str().into()))
+                .collect(),
+        ),
+        Column::F64(rows.iter().map(|r| Some(r.alpha_ratio)).collect()),
+    ];
+    write_file(path, BIFURCATION_SCHEMA, columns, metadata)
+}
+
+/// `DIR/<table>/part-NNNNN.parquet`.
+pub fn part_path(dir: &Path, table: &str, chunk: usize) -> PathBuf {
+    dir.join(table).join(format!("part-{chunk:05}.parquet"))
+}
+
+/// The chunk number of a `part-NNNNN.parquet` file name.
+pub fn part_number(name: &str) -> Option<usize> {
+    name.strip_prefix("part-")?
+        .strip_suffix(".parquet")?
+        .parse()
+        .ok()
+}
+
+/// A chunk file's key–value metadata and row count (reads the footer only).
+pub fn read_footer(path: &Path) -> Result<(BTreeMap<String, String>, i64), SweepError> {
+    let context = format!("reading {}", path.display());
+    let file = File::open(path).map_err(|e| SweepError::io(context.clone(), e))?;
+    let reader = SerializedFileReader::new(file).map_err(parquet_error(&context))?;
+    let meta = reader.metadata().file_metadata();
+    let kv = meta
+        .key_value_metadata()
+        .map(|kv| {
+            kv.iter()
+                .filter_map(|k| Some((k.key.clone(), k.value.clone()?)))
+                .collect()
+        })
+        .unwrap_or_default();
+    Ok((kv, meta.num_rows()))
+}
+
+/// Write `text` to `path` atomically (temporary name, fsync, rename).
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), SweepError> {
+    let context = format!("writing {}", path.display());
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("file");
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let io = |e| SweepError::io(context.clone(), e);
+    let mut f = File::create(&tmp).map_err(io)?;
+    f.write_all(text.as_bytes()).map_err(io)?;
+    f.sync_all().map_err(io)?;
+    drop(f);
+    std::fs::rename(&tmp, path).map_err(io)?;
+    sync_dir(dir).map_err(io)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use parquet::record::Field;
+
+    fn row(i: usize) -> MapRow {
+        MapRow {
+            velocity: 100.0 + i as f64,
+            a0_ratio: 1.5,
+            branch: None,
+            class: (i != 1).then_some(ResponseClass::Lco),
+            period: (i == 2).then_some(2),
+            pitch_amplitude_ratio: Some(2.5),
+            frequency_hz: (i != 1).then_some(20.0),
+            largest_lyapunov: None,
+            status: if i == 1 { Status::Failed } else { Status::Ok },
+            error: (i == 1).then(|| "boom".to_string()),
+            steps: Some(1000),
+            switches: Some(12),
+            note: Some("symmetric".into()),
+            elapsed_s: 0.25,
+        }
+    }
+
+    #[test]
+    fn map_file_round_trips_through_the_record_reader() {
+        let dir = std::env::temp_dir().join(format!("freeplay-sweep-out-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("part-00007.parquet");
+        let rows: Vec<MapRow> = (0..3).map(row).collect();
+        let meta = vec![(keys::CHUNK.to_string(), "7".to_string())];
+        write_map(&path, &rows, false, &meta).unwrap();
+        // No temporary file is left behind.
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        assert_eq!(names, vec!["part-00007.parquet"]);
+        let (kv, n) = read_footer(&path).unwrap();
+        assert_eq!(n, 3);
+        assert_eq!(kv[keys::CHUNK], "7");
+        let reader = SerializedFileReader::new(File::open(&path).unwrap()).unwrap();
+        let col = reader.metadata().row_group(0).column(0);
+        assert!(matches!(col.compression(), Compression::ZSTD(_)));
+        let records: Vec<_> = reader
+            .get_row_iter(None)
+            .unwrap()
+            .map(|r| r.unwrap())
+            .collect();
+        let fields: Vec<(String, Field)> = records[1]
+            .get_column_iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
+        assert_eq!(fields[0], ("velocity".into(), Field::Double(101.0)));
+        assert_eq!(fields[2], ("class".into(), Field::Null));
+        assert_eq!(fields[7], ("status".into(), Field::Str("failed".into())));
+        assert_eq!(fields[8], ("error".into(), Field::Str("boom".into())));
+        assert_eq!(fields[12].0, "elapsed_s");
+        let period: Vec<_> = records
+            .iter()
+            .map(|r| r.get_column_iter().nth(3).unwrap().1.clone())
+            .collect();
+        assert_eq!(period, vec![Field::Null, Field::Null, Field::Int(2)]);
+        assert_eq!(part_number("part-00007.parquet"), Some(7));
+        assert_eq!(part_number(".part-00007.parquet.1.tmp"), None);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn counts_round_trip() {
+        let mut c = Counts::default();
+        for i in 0..3 {
+            c.add(&row(i));
+        }
+        assert_eq!(c.failed, 1);
+        assert_eq!(c.classes["lco"], 2);
+        assert_eq!(Counts::from_json(&c.to_json().to_string()), Some(c.clone()));
+        assert_eq!(c.total(), 3);
+    }
+}

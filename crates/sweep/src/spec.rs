@@ -1,0 +1,520 @@
+//! Sweep specs (`sweeps/*.json`): parsing, validation and resolution.
+
+use std::path::{Path, PathBuf};
+
+use freeplay_classify::ClassifyOptions;
+use freeplay_core::response::ResponseOptions;
+use freeplay_core::{Airfoil, ModelSpec};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::error::SweepError;
+
+/// Points per chunk when the spec does not say.
+pub const DEFAULT_CHUNK_SIZE: usize = 32;
+
+/// A sweep spec as written in the file. Unknown fields are rejected.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Name of the sweep: the default output directory is `results/<name>/`.
+    pub name: String,
+    /// Free text, ignored by the engine.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// A model file path relative to the spec file, or an inline model object.
+    pub model: Value,
+    /// `"map"` (default) or `"bifurcation"`.
+    #[serde(default)]
+    pub kind: Kind,
+    /// Airspeeds U, m/s.
+    pub velocity: Grid,
+    /// Initial pitch α₀/s (seed eq. 21).
+    pub a0_ratio: Grid,
+    /// Simulated time per point, s.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// Time after which the response is analysed, s.
+    #[serde(default = "default_transient")]
+    pub transient: f64,
+    /// Bifurcation kind only: start each speed from the previous speed's final state.
+    #[serde(default)]
+    pub follow: Follow,
+    /// Grid points per chunk file (a followed branch is never split).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chunk_size: Option<usize>,
+    /// Integrator settings.
+    #[serde(default)]
+    pub integrator: IntegratorSpec,
+    /// Classifier settings overriding [`ClassifyOptions::default`] field by field.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub classifier: Option<Value>,
+    /// Test hook: make chosen points fail (see [`Injection`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inject_failures: Vec<Injection>,
+}
+
+fn default_duration() -> f64 {
+    2.0
+}
+fn default_transient() -> f64 {
+    1.0
+}
+
+/// What a sweep computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    /// One classified response per (velocity, α₀/s) grid point.
+    #[default]
+    Map,
+    /// As `map`, plus every α/s at α̇ = 0 after the transient, per velocity.
+    Bifurcation,
+}
+
+/// Branch following in bifurcation sweeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Follow {
+    /// Every speed starts from the seed's initial condition.
+    #[default]
+    None,
+    /// Increasing speed, each from the previous speed's final state.
+    Up,
+    /// Decreasing speed, each from the previous speed's final state.
+    Down,
+    /// Both an `up` and a `down` branch.
+    Both,
+}
+
+/// A grid: `{"start", "stop", "count"}` (evenly spaced, both ends included) or
+/// `{"values": [...]}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    /// First value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<f64>,
+    /// Last value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop: Option<f64>,
+    /// Number of values (≥ 1; 1 means just `start`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<usize>,
+    /// Explicit values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<f64>>,
+}
+
+impl Grid {
+    /// The grid's values; `field` names it in errors.
+    pub fn resolve(&self, field: &str) -> Result<Vec<f64>, SweepError> {
+        let bad = |m: String| SweepError::spec(field, m);
+        let values = match (self.values.as_ref(), self.start, self.stop, self.count) {
+            (Some(v), None, None, None) => {
+                if v.is_empty() {
+                    return Err(bad("values must not be empty".into()));
+                }
+                v.clone()
+            }
+            (None, Some(start), Some(stop), Some(count)) => {
+                if count == 0 {
+                    return Err(SweepError::spec(
+                        &format!("{field}.count"),
+                        "must be ≥ 1".into(),
+                    ));
+                }
+                if count == 1 && start != stop {
+                    return Err(SweepError::spec(
+                        &format!("{field}.count"),
+                        format!("is 1 but start {start} ≠ stop {stop}"),
+                    ));
+                }
+                (0..count)
+                    .map(|i| {
+                        if count == 1 {
+                            start
+                        } else if i == count - 1 {
+                            stop
+                        } else {
+                            start + (stop - start) * i as f64 / (count - 1) as f64
+                        }
+                    })
+                    .collect()
+            }
+            _ => {
+                return Err(bad(
+                    "give either \"values\" or all of \"start\", \"stop\", \"count\"".into(),
+                ))
+            }
+        };
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(bad(format!("values must be finite numbers, got {v}")));
+        }
+        Ok(values)
+    }
+}
+
+/// Integrator settings; defaults are [`ResponseOptions::default`]'s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntegratorSpec {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Output sample interval, s.
+    pub output_interval: f64,
+    /// Divergence bound as a multiple of the reference angle (s, or α₀ if larger).
+    pub divergence_ratio: f64,
+}
+
+impl Default for IntegratorSpec {
+    fn default() -> Self {
+        let d = ResponseOptions::default();
+        IntegratorSpec {
+            rtol: d.rtol,
+            output_interval: d.output_interval,
+            divergence_ratio: d.divergence_ratio,
+        }
+    }
+}
+
+/// Test hook: the grid point at (`velocity`, `a0_ratio`) fails in the given `mode` instead
+/// of (or after) being computed. Used by the fault-isolation tests; a normal spec has none.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Injection {
+    /// Airspeed of the point, m/s.
+    pub velocity: f64,
+    /// α₀/s of the point.
+    pub a0_ratio: f64,
+    /// How it fails.
+    pub mode: InjectionMode,
+}
+
+/// How an injected failure fails.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InjectionMode {
+    /// The point's computation panics.
+    Panic,
+    /// The point's integration returns an error.
+    Error,
+    /// The point's result holds a NaN.
+    Nan,
+}
+
+/// A validated spec with everything resolved: the model, the grids, the options.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The spec with defaults filled in (`model` is the model object, `classifier` the
+    /// full classifier options).
+    pub spec: SweepSpec,
+    /// The validated model.
+    pub model: ModelSpec,
+    /// The assembled airfoil.
+    pub airfoil: Airfoil,
+    /// Velocity grid, m/s.
+    pub velocities: Vec<f64>,
+    /// α₀/s grid.
+    pub a0_ratios: Vec<f64>,
+    /// Options of every response.
+    pub options: ResponseOptions,
+    /// Points per chunk.
+    pub chunk_size: usize,
+    /// The resolved spec as JSON (stored in every chunk file).
+    pub spec_json: String,
+    /// The model as JSON (stored in every chunk file).
+    pub model_json: String,
+    /// Hash of `spec_json`: chunk files of one sweep carry the same one.
+    pub fingerprint: String,
+}
+
+impl Sweep {
+    /// Read and resolve the spec file at `path` (a relative `model` path is relative to
+    /// the spec file's directory).
+    pub fn load(path: &Path) -> Result<Sweep, SweepError> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            SweepError::Input(format!("cannot read sweep spec {}: {e}", path.display()))
+        })?;
+        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Sweep::from_json(&text, &base).map_err(|e| match e {
+            SweepError::Input(m) => SweepError::Input(format!("{}: {m}", path.display())),
+            other => other,
+        })
+    }
+
+    /// Parse and resolve spec text; relative model paths are relative to `base`.
+    pub fn from_json(text: &str, base: &Path) -> Result<Sweep, SweepError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let spec: SweepSpec = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            SweepError::Input(format!("{path}: {}", e.into_inner()))
+        })?;
+        Sweep::resolve(spec, base)
+    }
+
+    /// Validate and resolve a parsed spec.
+    pub fn resolve(mut spec: SweepSpec, base: &Path) -> Result<Sweep, SweepError> {
+        if spec.name.is_empty()
+            || spec.name.starts_with('.')
+            || !spec
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+        {
+            return Err(SweepError::spec(
+                "name",
+                format!(
+                    "must be non-empty, of letters, digits, '-', '_', '.', not starting with '.', got {:?}",
+                    spec.name
+                ),
+            ));
+        }
+        let model_value = match &spec.model {
+            Value::String(p) => {
+                let path: PathBuf = base.join(p);
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    SweepError::spec("model", format!("cannot read {}: {e}", path.display()))
+                })?;
+                serde_json::from_str::<Value>(&text)
+                    .map_err(|e| SweepError::spec("model", format!("{}: {e}", path.display())))?
+            }
+            v @ Value::Object(_) => v.clone(),
+            _ => {
+                return Err(SweepError::spec(
+                    "model",
+                    "must be a model file path (string) or an inline model object".into(),
+                ))
+            }
+        };
+        let model = ModelSpec::from_value(model_value)
+            .map_err(|e| SweepError::spec("model", e.to_string()))?;
+        let velocities = spec.velocity.resolve("velocity")?;
+        if let Some(v) = velocities.iter().find(|v| **v < 0.0) {
+            return Err(SweepError::spec(
+                "velocity",
+                format!("values must be ≥ 0 m/s, got {v}"),
+            ));
+        }
+        let a0_ratios = spec.a0_ratio.resolve("a0_ratio")?;
+        if let Some(v) = a0_ratios.iter().find(|v| **v <= 0.0) {
+            return Err(SweepError::spec(
+                "a0_ratio",
+                format!("values must be > 0, got {v}"),
+            ));
+        }
+        if spec.kind == Kind::Map && spec.follow != Follow::None {
+            return Err(SweepError::spec(
+                "follow",
+                "is only for \"kind\": \"bifurcation\"".into(),
+            ));
+        }
+        let chunk_size = spec.chunk_size.unwrap_or(DEFAULT_CHUNK_SIZE);
+        if chunk_size == 0 {
+            return Err(SweepError::spec("chunk_size", "must be ≥ 1".into()));
+        }
+        spec.chunk_size = Some(chunk_size);
+        let classify = resolve_classifier(spec.classifier.as_ref())?;
+        spec.classifier =
+            Some(serde_json::to_value(&classify).map_err(|e| SweepError::Other(e.to_string()))?);
+        let options = response_options(&spec, classify);
+        options.validate().map_err(|e| {
+            let msg = e.to_string();
+            let field = match msg.split_whitespace().next() {
+                Some(f @ ("duration" | "transient")) => f.to_string(),
+                Some(f) => format!("integrator.{f}"),
+                None => "integrator".into(),
+            };
+            let rest = msg.split_once(' ').map_or("", |(_, r)| r).to_string();
+            SweepError::spec(&field, rest)
+        })?;
+        for (i, inj) in spec.inject_failures.iter().enumerate() {
+            let hit = velocities.iter().any(|v| same(*v, inj.velocity))
+                && a0_ratios.iter().any(|a| same(*a, inj.a0_ratio));
+            if !hit {
+                return Err(SweepError::spec(
+                    &format!("inject_failures[{i}]"),
+                    format!(
+                        "(velocity {}, a0_ratio {}) is not a grid point",
+                        inj.velocity, inj.a0_ratio
+                    ),
+                ));
+            }
+        }
+        let airfoil = Airfoil::new(&model).map_err(|e| SweepError::spec("model", e.to_string()))?;
+        let model_json_value =
+            serde_json::to_value(&model).map_err(|e| SweepError::Other(e.to_string()))?;
+        spec.model = model_json_value.clone();
+        let spec_json =
+            serde_json::to_string(&spec).map_err(|e| SweepError::Other(e.to_string()))?;
+        let model_json = serde_json::to_string(&model_json_value)
+            .map_err(|e| SweepError::Other(e.to_string()))?;
+        let fingerprint = format!("{:016x}", fnv1a(spec_json.as_bytes()));
+        Ok(Sweep {
+            spec,
+            model,
+            airfoil,
+            velocities,
+            a0_ratios,
+            options,
+            chunk_size,
+            spec_json,
+            model_json,
+            fingerprint,
+        })
+    }
+
+    /// The injected failure at this grid point, if any.
+    pub fn injection(&self, velocity: f64, a0_ratio: f64) -> Option<InjectionMode> {
+        self.spec
+            .inject_failures
+            .iter()
+            .find(|i| same(i.velocity, velocity) && same(i.a0_ratio, a0_ratio))
+            .map(|i| i.mode)
+    }
+}
+
+/// The response options of `spec`, field by field over the defaults so that settings the
+/// spec does not expose keep them (and new ones in freeplay-core need no change here).
+#[allow(clippy::field_reassign_with_default)]
+fn response_options(spec: &SweepSpec, classify: ClassifyOptions) -> ResponseOptions {
+    let mut options = ResponseOptions::default();
+    options.duration = spec.duration;
+    options.transient = spec.transient;
+    options.divergence_ratio = spec.integrator.divergence_ratio;
+    options.rtol = spec.integrator.rtol;
+    options.output_interval = spec.integrator.output_interval;
+    options.classify = classify;
+    options
+}
+
+/// Equal to 1e-9 relative (grid values computed by `start + step·i`).
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// FNV-1a, 64 bit: a stable hash (unlike `std`'s, fixed across Rust versions).
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// Merge the spec's classifier object over the defaults, rejecting unknown fields.
+fn resolve_classifier(overrides: Option<&Value>) -> Result<ClassifyOptions, SweepError> {
+    let mut base = serde_json::to_value(ClassifyOptions::default())
+        .map_err(|e| SweepError::Other(e.to_string()))?;
+    if let Some(o) = overrides {
+        merge(&mut base, o, "classifier")?;
+    }
+    let options: ClassifyOptions = serde_path_to_error::deserialize(base).map_err(|e| {
+        let path = e.path().to_string();
+        SweepError::spec(&format!("classifier.{path}"), e.into_inner().to_string())
+    })?;
+    options
+        .validated()
+        .map_err(|e| SweepError::spec("classifier", e.to_string()))
+}
+
+fn merge(base: &mut Value, over: &Value, path: &str) -> Result<(), SweepError> {
+    match (base, over) {
+        (Value::Object(b), Value::Object(o)) => {
+            for (k, v) in o {
+                let p = format!("{path}.{k}");
+                match b.get_mut(k) {
+                    None => return Err(SweepError::spec(&p, "unknown field".into())),
+                    Some(slot) if slot.is_object() && v.is_object() => merge(slot, v, &p)?,
+                    Some(slot) => *slot = v.clone(),
+                }
+            }
+            Ok(())
+        }
+        (_, _) => Err(SweepError::spec(path, "must be an object".into())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn models() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps")
+    }
+
+    fn spec(extra: &str) -> String {
+        format!(
+            r#"{{"name": "t", "model": "models/rigid-ka2400.json",
+                "velocity": {{"start": 100, "stop": 200, "count": 3}},
+                "a0_ratio": {{"values": [1, 2]}}{extra}}}"#
+        )
+    }
+
+    fn error(text: &str) -> String {
+        Sweep::from_json(text, &models()).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn grids_and_defaults() {
+        let s = Sweep::from_json(&spec(""), &models()).unwrap();
+        assert_eq!(s.velocities, vec![100.0, 150.0, 200.0]);
+        assert_eq!(s.a0_ratios, vec![1.0, 2.0]);
+        assert_eq!(s.spec.kind, Kind::Map);
+        assert_eq!(s.options.duration, 2.0);
+        assert_eq!(s.options.transient, 1.0);
+        assert_eq!(s.chunk_size, DEFAULT_CHUNK_SIZE);
+        // The resolved spec is itself a valid spec with the same fingerprint.
+        let again = Sweep::from_json(&s.spec_json, &models()).unwrap();
+        assert_eq!(again.spec_json, s.spec_json);
+        assert_eq!(again.fingerprint, s.fingerprint);
+        // An inline model gives the same sweep as the file.
+        let inline = spec("").replace(
+            "\"models/rigid-ka2400.json\"",
+            &std::fs::read_to_string(models().join("models/rigid-ka2400.json")).unwrap(),
+        );
+        let s2 = Sweep::from_json(&inline, &models()).unwrap();
+        assert_eq!(s2.fingerprint, s.fingerprint);
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        assert!(error(&spec(", \"bogus\": 1")).contains("bogus"));
+        let e = error(&spec("").replace("\"count\": 3", "\"cont\": 3"));
+        assert!(e.contains("velocity") && e.contains("cont"), "{e}");
+        let e = error(&spec("").replace("\"count\": 3", "\"count\": 0"));
+        assert!(e.contains("velocity.count"), "{e}");
+        let e = error(&spec("").replace("[1, 2]", "[1, -2]"));
+        assert!(e.contains("a0_ratio"), "{e}");
+        let e = error(&spec(", \"transient\": 3"));
+        assert!(e.starts_with("transient"), "{e}");
+        let e = error(&spec(", \"integrator\": {\"rtol\": 0.5}"));
+        assert!(e.starts_with("integrator.rtol"), "{e}");
+        let e = error(&spec(", \"classifier\": {\"nope\": 1}"));
+        assert!(e.starts_with("classifier.nope"), "{e}");
+        let e = error(&spec(", \"follow\": \"up\""));
+        assert!(e.starts_with("follow"), "{e}");
+        let e = error(&spec("").replace("rigid-ka2400", "missing"));
+        assert!(e.starts_with("model"), "{e}");
+        let e = error(&spec("").replace(
+            "\"models/rigid-ka2400.json\"",
+            r#"{"structure": {"kind": "rigid", "chord": -1}}"#,
+        ));
+        assert!(e.starts_with("model: structure"), "{e}");
+        let e = error(&spec(
+            ", \"inject_failures\": [{\"velocity\": 101, \"a0_ratio\": 1, \"mode\": \"panic\"}]",
+        ));
+        assert!(e.starts_with("inject_failures[0]"), "{e}");
+        let e = error(&spec("").replace("\"t\"", "\"../x\""));
+        assert!(e.starts_with("name"), "{e}");
+    }
+
+    #[test]
+    fn classifier_overrides_merge() {
+        let s =
+            Sweep::from_json(&spec(", \"classifier\": {\"max_period\": 8}"), &models()).unwrap();
+        assert_eq!(s.options.classify.max_period, 8);
+        assert_eq!(
+            s.options.classify.cluster_tol,
+            ClassifyOptions::default().cluster_tol
+        );
+    }
+}
