@@ -144,8 +144,9 @@ pub struct Simulation {
     pub final_state: DVector<f64>,
 }
 
-/// State sizes with compiled integrators; a system is padded to the next one.
-pub const STATE_SIZES: [usize; 11] = [4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60];
+/// State sizes with compiled integrators; a system is padded to the next one. 72–108 are
+/// the full-order seed model (18 DOF) with 2–4 lags.
+pub const STATE_SIZES: [usize; 14] = [4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60, 72, 90, 108];
 
 /// Integrate `ss` from `x0` over `options.duration`.
 pub fn simulate(
@@ -160,7 +161,7 @@ pub fn simulate(
             $(if n <= $size { return run::<$size>(ss, x0, options); })*
         };
     }
-    dispatch!(4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60);
+    dispatch!(4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60, 72, 90, 108);
     Err(SimulationError::StateTooLarge {
         size: n,
         max: STATE_SIZES[STATE_SIZES.len() - 1],
@@ -183,7 +184,7 @@ pub fn advance(
             $(if n <= $size { return advance_fixed::<$size>(ss, state, duration, rtol, atol); })*
         };
     }
-    dispatch!(4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60);
+    dispatch!(4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60, 72, 90, 108);
     Err(SimulationError::StateTooLarge {
         size: n,
         max: STATE_SIZES[STATE_SIZES.len() - 1],

@@ -33,6 +33,9 @@ pub struct Args {
     /// Print one JSON object on stdout instead of a summary.
     #[arg(long)]
     pub json: bool,
+    /// Keep every structural DOF (no modal truncation) instead of the fictitious-mass modes.
+    #[arg(long)]
+    pub full_order: bool,
 }
 
 /// Simulate from the seed's initial condition and report the response.
@@ -55,8 +58,11 @@ pub fn run(args: &Args) -> Result<()> {
             .into());
         }
     }
-    let airfoil =
+    let mut airfoil =
         Airfoil::new(&spec).map_err(|e| InputError(format!("{}: {e}", args.model.display())))?;
+    if args.full_order {
+        airfoil = airfoil.full_order()?;
+    }
     let gap = spec.gap_rad();
     let rfa = airfoil.fit_rfa(airfoil.mach_at(args.velocity))?;
     let ss = StateSpace::new(&airfoil, &rfa, args.velocity, gap)?;
