@@ -40,6 +40,8 @@ enum Command {
     Model(commands::model::Args),
     /// Parallel parameter sweep (stability map or bifurcation diagram) into Parquet.
     Sweep(commands::sweep::Args),
+    /// Figures (PNG or SVG) from sweep datasets, runs and models.
+    Plot(commands::plot::Args),
 }
 
 fn main() -> ExitCode {
@@ -54,6 +56,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Model(args) => commands::model::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
+        Command::Plot(args) => commands::plot::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,6 +6,7 @@ pub mod flutter;
 pub mod lco;
 pub mod model;
 pub mod modes;
+pub mod plot;
 pub mod simulate;
 pub mod study;
 pub mod sweep;
