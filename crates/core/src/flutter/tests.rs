@@ -558,6 +558,62 @@ fn close_frequencies_do_not_swap_branches() {
     assert!(rel(p.speed, v.speed) < 1e-8);
 }
 
+/// Thickness study (seed Fig. 3) with one Q(k) table: the full-order Q depends on the
+/// geometry only, so 7 thicknesses cost one grid plus the refinements and subdivisions
+/// (measured 140 rigid, 208 flexible; bound 300, against ≈ 7 × 90 = 630 without reuse). Rigid: divergence does not depend on the
+/// thickness (K_α against steady aerodynamics; 1e-12), flutter moves by a few percent.
+/// Flexible: stiffening the plate (E'I ∝ t³) raises divergence monotonically towards the
+/// rigid value (measured 217 → 451 m/s for t = 1 → 4 mm, rigid 465).
+#[test]
+fn thickness_study() {
+    let values = linear_values(0.001, 0.004, 7);
+    let options = VgOptions::default();
+    let rigid_table = AeroTable::new();
+    let rigid = parameter_study(
+        &model("rigid-ka2400"),
+        StudyParameter::Thickness,
+        &values,
+        &rigid_table,
+        Order::Reduced,
+        &options,
+    )
+    .unwrap();
+    let flexible_table = AeroTable::new();
+    let flexible = parameter_study(
+        &model("flexible-ka2400"),
+        StudyParameter::Thickness,
+        &values,
+        &flexible_table,
+        Order::Reduced,
+        &options,
+    )
+    .unwrap();
+    eprintln!(
+        "evaluations: rigid {}, flexible {}",
+        rigid_table.evaluations(),
+        flexible_table.evaluations()
+    );
+    assert!(rigid_table.evaluations() < 300);
+    assert!(flexible_table.evaluations() < 300);
+    let d0 = rigid[0].divergence.unwrap().speed;
+    for (r, f) in rigid.iter().zip(&flexible) {
+        let (dr, df) = (r.divergence.unwrap().speed, f.divergence.unwrap().speed);
+        eprintln!(
+            "t {:.4}: rigid flutter {:.3} div {:.3}; flexible flutter {:.3} div {:.3}",
+            r.value,
+            r.flutter.unwrap().speed,
+            dr,
+            f.flutter.unwrap().speed,
+            df
+        );
+        assert!(rel(dr, d0) < 1e-12);
+        assert!(df < dr);
+    }
+    for w in flexible.windows(2) {
+        assert!(w[1].divergence.unwrap().speed > w[0].divergence.unwrap().speed);
+    }
+}
+
 /// A table is tied to one aerodynamic geometry.
 #[test]
 fn aero_table_rejects_other_geometry() {
