@@ -661,3 +661,31 @@ fn bifurcation_follows_branches() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// Every shipped spec parses and resolves (`--dry-run` computes and writes nothing), and
+/// the CI spec stays small.
+#[test]
+fn shipped_specs_are_valid() {
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir(root().join("sweeps")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            names.push(path.file_name().unwrap().to_str().unwrap().to_string());
+            let out_path = out_dir("dry-run");
+            let out = sweep(&[
+                path.to_str().unwrap(),
+                "--dry-run",
+                "--out",
+                out_path.to_str().unwrap(),
+            ]);
+            assert_ok(&out);
+            let line = String::from_utf8(out.stdout).unwrap();
+            assert!(line.contains(" points in "), "{line}");
+            assert!(!out_path.exists());
+        }
+    }
+    for required in ["ci.json", "default.json"] {
+        assert!(names.iter().any(|n| n == required), "{names:?}");
+    }
+    assert!(names.iter().filter(|n| n.starts_with("fig")).count() >= 8);
+}

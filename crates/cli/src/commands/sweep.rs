@@ -36,6 +36,9 @@ pub struct Args {
     /// Print nothing (the exit code still tells how many points failed).
     #[arg(long)]
     pub quiet: bool,
+    /// Check the spec and print the plan (points, chunks) without computing or writing.
+    #[arg(long)]
+    pub dry_run: bool,
     /// Seconds between progress lines when stderr is not a terminal.
     #[arg(long, default_value_t = 10.0, hide = true)]
     pub log_interval: f64,
@@ -77,6 +80,24 @@ pub fn run(args: &Args) -> Result<()> {
         resume: args.resume,
         shard,
     };
+    if args.dry_run {
+        let chunks = freeplay_sweep::plan::chunks(&sweep);
+        let points: usize = chunks.iter().map(|c| c.points()).sum();
+        let mine = chunks.iter().filter(|c| shard.owns(c.index)).count();
+        println!(
+            "sweep {}: {} of {} velocities × {} a0_ratio values, {points} points in {} chunks ({mine} for shard {shard}) into {}",
+            sweep.spec.name,
+            match sweep.spec.kind {
+                freeplay_sweep::Kind::Map => "map",
+                freeplay_sweep::Kind::Bifurcation => "bifurcation",
+            },
+            sweep.velocities.len(),
+            sweep.a0_ratios.len(),
+            chunks.len(),
+            options.out.display()
+        );
+        return Ok(());
+    }
     quiet_worker_panics();
     let progress = Progress::new(args, &sweep.spec.name);
     let summary = freeplay_sweep::run(&sweep, &options, &progress).map_err(|e| {
