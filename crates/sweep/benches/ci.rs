@@ -5,6 +5,10 @@
 //! best wall time counts. The wall time includes the run's serial part (the shared
 //! aerodynamic fit, ~0.15 s, and the chunk files), as in real use.
 //! Efficiency = (points/s on N threads) / (N · points/s on 1 thread).
+//!
+//! The machine has to be otherwise idle for the efficiency to mean anything: the bench
+//! prints the load average before each thread count and the process's CPU time per run
+//! (`cpu/wall` below the thread count means other processes took the cores).
 
 use std::path::Path;
 use std::time::Instant;
@@ -32,6 +36,12 @@ fn main() {
     }
     let mut rates = Vec::new();
     for &threads in &counts {
+        if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
+            println!(
+                "bench ci: load average before {threads} thread(s): {}",
+                load.trim()
+            );
+        }
         let mut best = f64::INFINITY;
         for r in 0..repeats {
             let out = std::env::temp_dir().join(format!(
@@ -45,9 +55,17 @@ fn main() {
                 resume: false,
                 shard: Shard::default(),
             };
+            let cpu0 = cpu_seconds();
             let start = Instant::now();
             let summary = run(&sweep, &options, &Silent).expect("sweep runs");
             let secs = start.elapsed().as_secs_f64();
+            if let (Some(a), Some(b)) = (cpu0, cpu_seconds()) {
+                println!(
+                    "bench ci: {threads} thread(s) run {r}: {secs:.3} s wall, {:.3} s CPU (cpu/wall {:.2})",
+                    b - a,
+                    (b - a) / secs
+                );
+            }
             assert_eq!(summary.points_computed, points);
             let _ = std::fs::remove_dir_all(&out);
             best = best.min(secs);
@@ -65,4 +83,16 @@ fn main() {
             100.0 * rate / (threads as f64 * base)
         );
     }
+}
+
+/// User + system CPU time of this process, s (Linux `/proc/self/stat`; `None` elsewhere).
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are the 14th and 15th.
+    let rest = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    // USER_HZ is 100 on Linux.
+    Some((utime + stime) / 100.0)
 }
