@@ -637,3 +637,84 @@ pub fn run(
         out: out.clone(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::AtomicU64;
+
+    #[derive(Default)]
+    struct Count {
+        points: AtomicU64,
+        chunks: AtomicU64,
+        started: Mutex<Option<StartInfo>>,
+    }
+
+    impl Observer for Count {
+        fn started(&self, info: &StartInfo) {
+            *self.started.lock().unwrap() = Some(info.clone());
+        }
+        fn point_done(&self, _row: &MapRow) {
+            self.points.fetch_add(1, Ordering::SeqCst);
+        }
+        fn chunk_written(&self, _chunk: usize, _points: usize) {
+            self.chunks.fetch_add(1, Ordering::SeqCst);
+        }
+    }
+
+    fn sweep() -> Sweep {
+        let text = r#"{"name": "unit", "model": "models/rigid-ka2400.json",
+            "velocity": {"values": [120, 230]}, "a0_ratio": {"values": [1, 2, 3]},
+            "duration": 0.4, "transient": 0.2, "chunk_size": 2,
+            "inject_failures": [{"velocity": 120, "a0_ratio": 3, "mode": "panic"}]}"#;
+        Sweep::from_json(
+            text,
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps"),
+        )
+        .unwrap()
+    }
+
+    /// A run reports every point and chunk; a resume computes nothing and carries the
+    /// counts (including the failed point) over from the chunk files' metadata.
+    #[test]
+    fn run_then_resume_reports_through_the_observer() {
+        let out =
+            std::env::temp_dir().join(format!("freeplay-sweep-engine-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let sweep = sweep();
+        let mut options = RunOptions {
+            out: out.clone(),
+            threads: 2,
+            resume: false,
+            shard: Shard::default(),
+        };
+        let count = Count::default();
+        let first = run(&sweep, &options, &count).unwrap();
+        assert_eq!(count.points.load(Ordering::SeqCst), 6);
+        assert_eq!(count.chunks.load(Ordering::SeqCst), 3);
+        assert_eq!(first.points_computed, 6);
+        assert_eq!(first.failed(), 1);
+        assert_eq!(first.counts.total(), 6);
+        assert!(first.complete && out.join("_SUCCESS").exists());
+
+        options.resume = true;
+        let again = Count::default();
+        let second = run(&sweep, &options, &again).unwrap();
+        assert_eq!(again.points.load(Ordering::SeqCst), 0);
+        assert_eq!(second.points_computed, 0);
+        assert_eq!(second.points_skipped, 6);
+        assert_eq!(second.counts, first.counts);
+        let info = again.started.lock().unwrap().clone().unwrap();
+        assert_eq!(info.skipped_chunks, 3);
+        assert_eq!(info.skipped_counts, first.counts);
+
+        // Shard 1 of 2 alone after removing its chunk: only chunk 1 is computed again.
+        std::fs::remove_file(out.join("map/part-00001.parquet")).unwrap();
+        options.shard = Shard::new(1, 2).unwrap();
+        let third = run(&sweep, &options, &Silent).unwrap();
+        assert_eq!(third.points_computed, 2);
+        assert_eq!(third.points_skipped, 0);
+        assert!(third.complete);
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+}
