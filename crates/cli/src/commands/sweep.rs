@@ -136,6 +136,18 @@ fn quiet_worker_panics() {
     }));
 }
 
+/// `42 s`, `3 min 05 s`, `2 h 07 min`.
+fn duration_text(secs: f64) -> String {
+    let s = secs.round() as u64;
+    if s < 60 {
+        format!("{s} s")
+    } else if s < 3600 {
+        format!("{} min {:02} s", s / 60, s % 60)
+    } else {
+        format!("{} h {:02} min", s / 3600, (s % 3600) / 60)
+    }
+}
+
 enum Mode {
     Quiet,
     Bar(ProgressBar),
@@ -192,7 +204,7 @@ impl Progress {
         let secs = self.start.elapsed().as_secs_f64();
         let rate = done as f64 / secs.max(1e-9);
         let eta = if done > 0 {
-            format!("{:.0} s", (total - done) as f64 / rate)
+            duration_text((total - done) as f64 / rate)
         } else {
             "?".into()
         };
