@@ -66,7 +66,8 @@ pub struct Args {
     #[arg(long)]
     pub reduced_frequencies: Option<String>,
     /// p-k: airspeeds START:STOP:COUNT (m/s, 0 < START < STOP, COUNT >= 2).
-    /// Default: 50 equal steps up to U/(bω_α) = 8.
+    /// Default: 50 equal steps up to 1.25 × the larger of the V-g flutter and divergence
+    /// speeds (U/(bω_α) = 8 when V-g finds neither).
     #[arg(long, value_name = "START:STOP:COUNT")]
     pub speeds: Option<String>,
     /// p-k: structural damping model.
@@ -248,6 +249,21 @@ pub fn run(args: &Args) -> Result<()> {
             ("vg", r.flutter, r.mach, branches, searched, text, rows)
         }
         Method::Pk => {
+            if pk_options.speeds.is_none() {
+                // Range from a V-g pre-scan (cheap: the Q(k) it computes are cached).
+                let pre = vg(&system, &table, &VgOptions::default())
+                    .map_err(|e| model_error(&args.model, e))?;
+                let top = [pre.flutter.map(|f| f.speed), div.map(|d| d.speed)]
+                    .into_iter()
+                    .flatten()
+                    .fold(0.0, f64::max);
+                if top > 0.0 {
+                    let top = 1.25 * top;
+                    let steps = pk_options.speed_steps;
+                    pk_options.speeds =
+                        Some((1..=steps).map(|i| top * i as f64 / steps as f64).collect());
+                }
+            }
             let r = pk(&system, &table, &pk_options).map_err(|e| model_error(&args.model, e))?;
             let branches: Vec<Value> = r
                 .branches

@@ -428,12 +428,14 @@ pub fn pk_at_mach(
         for j in 0..speeds.len() - 1 {
             let ((ra, oka), (rb, okb)) = (&roots[j], &roots[j + 1]);
             if *oka && *okb && ra.p.re < 0.0 && rb.p.re >= 0.0 {
-                let Some((u, r)) = refine_speed(&solver, (speeds[j], ra), (speeds[j + 1], rb))?
-                else {
+                let Some((u, r)) = refine_speed(&solver, &speeds, roots, j)? else {
                     continue;
                 };
                 let point = solver.point(u, &r, true);
-                if point.frequency > 1e-6 * omega_ref {
+                let duplicate = crossings
+                    .iter()
+                    .any(|c: &FlutterPoint| c.mode == mode && (c.speed - u).abs() <= 1e-9 * u);
+                if point.frequency > 1e-6 * omega_ref && !duplicate {
                     crossings.push(FlutterPoint {
                         speed: u,
                         frequency: point.frequency,
@@ -458,18 +460,35 @@ pub fn pk_at_mach(
     })
 }
 
-/// Illinois false position on `Re p(U)/|p|` between `a` (< 0) and `b` (≥ 0); `None` when
-/// the exact `Q̄(k)` at the ends does not confirm the sign change of the (interpolated)
-/// sweep.
+/// Illinois false position on `Re p(U)/|p|` for the sign change of the sweep between
+/// `speeds[j]` (< 0) and `speeds[j + 1]` (≥ 0). The sweep may have used interpolated
+/// `Q̄`: the ends are re-solved exactly and, when the exact signs do not bracket (a
+/// crossing close to a grid speed), the bracket moves out by up to 3 grid speeds each
+/// way; `None` when no exact sign change is found.
 fn refine_speed(
     solver: &PkSolver,
-    a: (f64, &Root),
-    b: (f64, &Root),
+    speeds: &[f64],
+    roots: &[(Root, bool)],
+    j: usize,
 ) -> Result<Option<(f64, Root)>, ModelError> {
     let f = |r: &Root| r.p.re / r.p.norm().max(f64::MIN_POSITIVE);
-    // The sweep may have used interpolated Q̄: re-solve the bracket ends exactly.
-    let (mut ua, mut ra) = (a.0, solver.solve_mode(a.0, a.1, true)?.0);
-    let (mut ub, mut rb) = (b.0, solver.solve_mode(b.0, b.1, true)?.0);
+    let exact = |i: usize| -> Result<Root, ModelError> {
+        Ok(solver.solve_mode(speeds[i], &roots[i].0, true)?.0)
+    };
+    let (mut ja, mut jb) = (j, j + 1);
+    let (mut ra, mut rb) = (exact(ja)?, exact(jb)?);
+    for _ in 0..6 {
+        if f(&ra) >= 0.0 && ja > 0 && j - ja < 3 {
+            ja -= 1;
+            ra = exact(ja)?;
+        } else if f(&rb) < 0.0 && jb + 1 < speeds.len() && jb - (j + 1) < 3 {
+            jb += 1;
+            rb = exact(jb)?;
+        } else {
+            break;
+        }
+    }
+    let (mut ua, mut ub) = (speeds[ja], speeds[jb]);
     let (mut fa, mut fb) = (f(&ra), f(&rb));
     let mut best = (ub, rb.clone());
     if !(fa < 0.0 && fb >= 0.0) {

@@ -63,24 +63,46 @@ fn rel(a: f64, b: f64) -> f64 {
 /// With the structural damping treated alike (hysteretic `(1 + ig_s)GK` in both), a
 /// neutral p-k root `p = iω` satisfies the V-g equation with `g = g_s`: the two flutter
 /// points coincide up to the root-finding tolerances (1e-11 relative in k and U).
-/// Measured: 8e-13 (Hodges, g_s = 0), 2e-15 (rigid K_α = 2400, DLM, g_s = 0.01), 3e-15
-/// (flexible K_α = 2400); 1e-8 bounds the propagated iteration errors. With modal viscous
-/// damping instead p-k is 0.33 % (rigid) and 0.38 % (flexible) lower: the equivalent
+/// Measured: 2e-13 (Hodges, g_s = 0), 4e-15 (rigid K_α = 2400, DLM, g_s = 0.01), 2e-15
+/// (flexible K_α = 2400), 3e-13 (rigid K_α = 200, flutter at 596.5 m/s beyond divergence);
+/// 1e-8 bounds the propagated iteration errors. Speeds: 50 steps up to 1.25 × max(U_F,
+/// U_D), the CLI's default. With modal viscous damping instead p-k is 0.33 % (rigid) and
+/// 0.38 % (flexible) lower: the equivalent
 /// hysteretic damping of a viscous mode is 2ζω_f/ω_i, not 2ζ, and g_s = 0.01 moves the
-/// flutter speed by about 1 %, which bounds the difference.
+/// flutter speed by about 1 % where the damping rises steeply through zero, which bounds
+/// the difference (K_α = 2400 models).
 #[test]
 fn vg_and_pk_agree() {
     let hodges = hodges(LiftDeficiency::Jones);
     let rigid = seed("rigid-ka2400");
     let flexible = seed("flexible-ka2400");
-    for airfoil in [&hodges, &rigid, &flexible] {
+    // K_α = 200: flutter far beyond divergence, and a p-k grid speed (40 × 14.91 m/s) falls
+    // 0.1 m/s below the crossing, so the interpolated sweep and exact Q disagree on the
+    // side of that speed: the exact refinement must widen its bracket.
+    let soft = Airfoil::new(
+        &with_parameter(
+            &model("rigid-ka2400"),
+            StudyParameter::PitchStiffness,
+            200.0,
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    for airfoil in [&hodges, &rigid, &flexible, &soft] {
         let table = AeroTable::new();
         let system = FlutterSystem::new(airfoil, Order::Reduced);
         let v = vg(&system, &table, &VgOptions::default())
             .unwrap()
             .flutter
             .unwrap();
-        let p = pk(&system, &table, &PkOptions::default()).unwrap();
+        let top = 1.25
+            * v.speed
+                .max(divergence(&system, &table).unwrap().unwrap().speed);
+        let options = PkOptions {
+            speeds: Some((1..=50).map(|i| top * i as f64 / 50.0).collect()),
+            ..PkOptions::default()
+        };
+        let p = pk(&system, &table, &options).unwrap();
         let pf = p.flutter.unwrap();
         eprintln!(
             "V-g {:.10} m/s {:.6} Hz, p-k {:.10} m/s {:.6} Hz: {:.1e}",
@@ -94,23 +116,30 @@ fn vg_and_pk_agree() {
         assert!(rel(pf.frequency, v.frequency) < 1e-8);
         assert!((pf.reduced_frequency - v.reduced_frequency).abs() < 1e-8);
         assert_eq!(pf.mode, v.mode);
-        // p-k damping changes sign at the flutter speed on the fluttering branch.
+        // p-k damping changes sign at the flutter speed on the fluttering branch (sweep
+        // points 3 % away: next to the crossing the interpolated sweep may be on either side).
         let branch = &p.branches[pf.mode];
         let below = branch
             .points
             .iter()
             .rev()
-            .find(|q| q.speed < pf.speed)
+            .find(|q| q.speed < 0.97 * pf.speed)
             .unwrap();
-        let above = branch.points.iter().find(|q| q.speed > pf.speed).unwrap();
+        let above = branch
+            .points
+            .iter()
+            .find(|q| q.speed > 1.03 * pf.speed)
+            .unwrap();
         assert!(below.damping < 0.0 && above.damping > 0.0);
-        if airfoil.structure.damping_ratio > 0.0 {
+        // Not for K_α = 200: its damping curve is so flat at the crossing (2·Re p/|p| rises
+        // 3e-4 per 15 m/s) that the different damping model moves it by 8 % (measured).
+        if airfoil.structure.damping_ratio > 0.0 && !std::ptr::eq(airfoil, &soft) {
             let viscous = pk(
                 &system,
                 &table,
                 &PkOptions {
                     damping: PkDamping::Viscous,
-                    ..PkOptions::default()
+                    ..options.clone()
                 },
             )
             .unwrap()
