@@ -1,12 +1,375 @@
-//! `freeplay plot` (being built).
+//! `freeplay plot map|bifurcation|run|vg|lco ...`: figures (PNG or SVG by the output
+//! file's extension) from sweep datasets, runs and models.
+
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
+use freeplay_core::flutter::{
+    describing_function_lco, divergence, vg, AeroTable, FlutterSystem, LcoOptions, Order, VgOptions,
+};
+use freeplay_core::{Airfoil, ModelSpec};
+use freeplay_plot::{data, PlotError};
+use serde_json::{json, Value};
+
+use super::flutter::{airfoil, model_error, OrderArg};
+use crate::input::{parse_list, read_model, InputError};
 
 /// Arguments of `freeplay plot`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The figure to draw.
+    #[command(subcommand)]
+    pub figure: Figure,
+}
 
-/// Not built yet.
-pub fn run(_args: &Args) -> Result<()> {
-    anyhow::bail!("freeplay plot is not built yet")
+/// Figure kinds.
+#[derive(Debug, clap::Subcommand)]
+pub enum Figure {
+    /// Stability map of a sweep dataset: class of every grid point over airspeed × α₀/s,
+    /// with the linear flutter speed (seed Figs. 9–10).
+    Map(MapArgs),
+    /// Bifurcation diagram of a sweep dataset: α/s at α̇ = 0 against airspeed
+    /// (seed Figs. 12–13).
+    Bifurcation(DatasetArgs),
+    /// A run of `freeplay simulate --output`: α and h against time, the phase planes after
+    /// the transient and the spectra (seed Figs. 14–19).
+    Run(RunArgs),
+    /// V-g and V-f diagrams of a model's linear flutter (seed Fig. 4).
+    Vg(VgArgs),
+    /// Describing-function LCO speed and frequency against A/s (seed Figs. 6–7).
+    Lco(LcoArgs),
+}
+
+/// Options shared by every figure.
+#[derive(Debug, clap::Args)]
+pub struct OutArgs {
+    /// Output file, `.png` or `.svg`.
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object (the figure's path and the numbers it shows) on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `freeplay plot map`.
+#[derive(Debug, clap::Args)]
+pub struct MapArgs {
+    /// The sweep output directory (with `map/part-*.parquet`).
+    pub dir: PathBuf,
+    /// Linear flutter speed to draw (m/s); default: the dataset's recorded value, else the
+    /// V-g flutter speed of the dataset's model.
+    #[arg(long)]
+    pub flutter_speed: Option<f64>,
+    /// Draw no flutter line (and compute none).
+    #[arg(long, conflicts_with = "flutter_speed")]
+    pub no_flutter: bool,
+    /// Output file (default `DIR/map.png`) and `--json`.
+    #[command(flatten)]
+    pub out: OutArgs,
+}
+
+/// Arguments of `freeplay plot bifurcation`.
+#[derive(Debug, clap::Args)]
+pub struct DatasetArgs {
+    /// The sweep output directory (with `bifurcation/part-*.parquet`).
+    pub dir: PathBuf,
+    /// Linear flutter speed to draw (m/s); default: the dataset's recorded value, else the
+    /// V-g flutter speed of the dataset's model.
+    #[arg(long)]
+    pub flutter_speed: Option<f64>,
+    /// Draw no flutter line (and compute none).
+    #[arg(long, conflicts_with = "flutter_speed")]
+    pub no_flutter: bool,
+    /// Output file (default `DIR/bifurcation.png`) and `--json`.
+    #[command(flatten)]
+    pub out: OutArgs,
+}
+
+/// Arguments of `freeplay plot run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// The run file (Parquet: t, alpha, alpha_dot, h, h_dot).
+    pub run: PathBuf,
+    /// Start of the analysed part (s) for the phase planes and spectra; default: the
+    /// run's recorded transient.
+    #[arg(long)]
+    pub transient: Option<f64>,
+    /// Output file (default: the run file with `.png`) and `--json`.
+    #[command(flatten)]
+    pub out: OutArgs,
+}
+
+/// Arguments of `freeplay plot vg`.
+#[derive(Debug, clap::Args)]
+pub struct VgArgs {
+    /// The model file (JSON).
+    pub model: PathBuf,
+    /// Reduced (fictitious-mass basis) or full-order structural model.
+    #[arg(long, value_enum, default_value = "reduced")]
+    pub order: OrderArg,
+    /// Output file (default `MODEL-vg.png` in the current directory) and `--json`.
+    #[command(flatten)]
+    pub out: OutArgs,
+}
+
+/// Arguments of `freeplay plot lco`.
+#[derive(Debug, clap::Args)]
+pub struct LcoArgs {
+    /// The model file (JSON); it must have a "freeplay".
+    pub model: PathBuf,
+    /// Pitch amplitudes A/s, comma separated, each > 1.
+    #[arg(
+        long,
+        default_value = "1.1,1.2,1.35,1.5,1.75,2,2.25,2.5,2.75,3,3.5,4,5,6,8,10,15,20"
+    )]
+    pub amplitude_ratios: String,
+    /// Reduced (fictitious-mass basis) or full-order structural model.
+    #[arg(long, value_enum, default_value = "reduced")]
+    pub order: OrderArg,
+    /// Output file (default `MODEL-lco.png` in the current directory) and `--json`.
+    #[command(flatten)]
+    pub out: OutArgs,
+}
+
+/// Draw the figure.
+pub fn run(args: &Args) -> Result<()> {
+    match &args.figure {
+        Figure::Map(a) => map(a),
+        Figure::Bifurcation(a) => bifurcation(a),
+        Figure::Run(a) => run_figure(a),
+        Figure::Vg(a) => vg_figure(a),
+        Figure::Lco(a) => lco_figure(a),
+    }
+}
+
+/// Data and format problems are the user's input (exit 2); drawing failures are not.
+fn plot_error(e: PlotError) -> anyhow::Error {
+    match e {
+        PlotError::Draw { .. } => anyhow::Error::new(e),
+        other => InputError(other.to_string()).into(),
+    }
+}
+
+/// The output path: `--out` (format checked before any work) or the default.
+fn out_path(out: &OutArgs, default: PathBuf) -> Result<PathBuf> {
+    let path = out.out.clone().unwrap_or(default);
+    freeplay_plot::Format::of(&path).map_err(plot_error)?;
+    Ok(path)
+}
+
+fn finish(out: &OutArgs, path: &Path, mut summary: Value) -> Result<()> {
+    if out.json {
+        summary["out"] = json!(path.display().to_string());
+        println!("{}", serde_json::to_string(&summary)?);
+    } else {
+        println!("{}", path.display());
+    }
+    Ok(())
+}
+
+/// `<stem><suffix>.png` in the current directory.
+fn default_beside(model: &Path, suffix: &str) -> PathBuf {
+    let stem = model
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("model");
+    PathBuf::from(format!("{stem}{suffix}.png"))
+}
+
+/// The V-g flutter speed of the model JSON recorded in a dataset's metadata.
+fn dataset_flutter_speed(metadata: &std::collections::BTreeMap<String, String>) -> Option<f64> {
+    let spec = ModelSpec::from_json(metadata.get(data::MODEL_KEY)?).ok()?;
+    let airfoil = Airfoil::new(&spec).ok()?;
+    let system = FlutterSystem::new(&airfoil, Order::Reduced);
+    vg(&system, &AeroTable::new(), &VgOptions::default())
+        .ok()?
+        .flutter
+        .map(|f| f.speed)
+}
+
+fn resolve_flutter(
+    given: Option<f64>,
+    none: bool,
+    recorded: Option<f64>,
+    metadata: &std::collections::BTreeMap<String, String>,
+) -> Result<Option<f64>> {
+    if let Some(u) = given {
+        if !(u.is_finite() && u > 0.0) {
+            return Err(InputError(format!("--flutter-speed: must be > 0, got {u}")).into());
+        }
+        return Ok(Some(u));
+    }
+    if none {
+        return Ok(None);
+    }
+    Ok(recorded.or_else(|| dataset_flutter_speed(metadata)))
+}
+
+fn map(args: &MapArgs) -> Result<()> {
+    let path = out_path(&args.out, args.dir.join("map.png"))?;
+    let mut d = data::read_map(&args.dir).map_err(plot_error)?;
+    d.flutter_speed = resolve_flutter(
+        args.flutter_speed,
+        args.no_flutter,
+        d.flutter_speed,
+        &d.metadata,
+    )?;
+    freeplay_plot::map(&d, &path).map_err(plot_error)?;
+    let mut counts = serde_json::Map::new();
+    for p in &d.points {
+        let k = p.class.clone().unwrap_or_else(|| "failed".into());
+        let n = counts.get(&k).and_then(Value::as_u64).unwrap_or(0);
+        counts.insert(k, json!(n + 1));
+    }
+    finish(
+        &args.out,
+        &path,
+        json!({"figure": "map", "title": d.title, "points": d.points.len(),
+               "counts": counts, "flutter_speed": d.flutter_speed}),
+    )
+}
+
+fn bifurcation(args: &DatasetArgs) -> Result<()> {
+    let path = out_path(&args.out, args.dir.join("bifurcation.png"))?;
+    let mut d = data::read_bifurcation(&args.dir).map_err(plot_error)?;
+    d.flutter_speed = resolve_flutter(
+        args.flutter_speed,
+        args.no_flutter,
+        d.flutter_speed,
+        &d.metadata,
+    )?;
+    freeplay_plot::bifurcation(&d, &path).map_err(plot_error)?;
+    let speeds: std::collections::BTreeSet<u64> =
+        d.points.iter().map(|p| p.velocity.to_bits()).collect();
+    finish(
+        &args.out,
+        &path,
+        json!({"figure": "bifurcation", "title": d.title, "points": d.points.len(),
+               "speeds": speeds.len(), "flutter_speed": d.flutter_speed}),
+    )
+}
+
+fn run_figure(args: &RunArgs) -> Result<()> {
+    let path = out_path(&args.out, args.run.with_extension("png"))?;
+    let (mut d, _) = data::read_run(&args.run).map_err(plot_error)?;
+    if let Some(t) = args.transient {
+        if !t.is_finite() {
+            return Err(InputError(format!("--transient: not finite: {t}")).into());
+        }
+        d.transient = t;
+    }
+    freeplay_plot::run(&d, &path).map_err(plot_error)?;
+    let s = data::spectrum(&d.t, &d.alpha, d.transient);
+    let peak = s
+        .iter()
+        .copied()
+        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    finish(
+        &args.out,
+        &path,
+        json!({"figure": "run", "samples": d.t.len(), "transient": d.transient,
+               "alpha_peak_hz": (peak.1 > 0.0).then_some(peak.0)}),
+    )
+}
+
+fn vg_figure(args: &VgArgs) -> Result<()> {
+    let path = out_path(&args.out, default_beside(&args.model, "-vg"))?;
+    let spec = read_model(&args.model)?;
+    let airfoil = airfoil(&args.model, &spec)?;
+    let system = FlutterSystem::new(&airfoil, args.order.into());
+    let table = AeroTable::new();
+    let r = vg(&system, &table, &VgOptions::default()).map_err(|e| model_error(&args.model, e))?;
+    let div = divergence(&system, &table).map_err(|e| model_error(&args.model, e))?;
+    let d = data::VgData {
+        curves: r
+            .branches
+            .iter()
+            .map(|b| data::VgCurve {
+                mode: b.mode + 1,
+                speed: b.points.iter().map(|p| p.speed).collect(),
+                frequency_hz: b.points.iter().map(|p| p.frequency_hz).collect(),
+                damping: b.points.iter().map(|p| p.damping).collect(),
+            })
+            .collect(),
+        structural_damping: r.structural_damping,
+        flutter: r.flutter.map(|f| (f.speed, f.frequency_hz)),
+        divergence_speed: div.map(|d| d.speed),
+        title: format!("V-g and V-f: {}", args.model.display()),
+    };
+    freeplay_plot::vg(&d, &path).map_err(plot_error)?;
+    finish(
+        &args.out,
+        &path,
+        json!({"figure": "vg", "flutter_speed": r.flutter.map(|f| f.speed),
+               "flutter_frequency_hz": r.flutter.map(|f| f.frequency_hz),
+               "divergence_speed": div.map(|d| d.speed), "branches": d.curves.len()}),
+    )
+}
+
+fn lco_figure(args: &LcoArgs) -> Result<()> {
+    let path = out_path(&args.out, default_beside(&args.model, "-lco"))?;
+    let spec = read_model(&args.model)?;
+    let Some(freeplay) = spec.freeplay.clone() else {
+        return Err(InputError(format!(
+            "{}: the model has no \"freeplay\" (add e.g. \"freeplay\": {{\"gap_deg\": 0.5}})",
+            args.model.display()
+        ))
+        .into());
+    };
+    let ratios = parse_list("--amplitude-ratios", &args.amplitude_ratios)?;
+    if let Some(bad) = ratios.iter().find(|r| **r <= 1.0) {
+        return Err(InputError(format!(
+            "--amplitude-ratios: each value must be > 1 (A/s <= 1 stays inside the gap), got {bad}"
+        ))
+        .into());
+    }
+    let airfoil = airfoil(&args.model, &spec)?;
+    let table = AeroTable::new();
+    let options = LcoOptions {
+        vg: VgOptions::default(),
+        order: args.order.into(),
+        refine_minimum: true,
+    };
+    let r = describing_function_lco(&airfoil, &table, &ratios, &options)
+        .map_err(|e| model_error(&args.model, e))?;
+    let linear = vg(
+        &FlutterSystem::new(&airfoil, options.order),
+        &table,
+        &options.vg,
+    )
+    .map_err(|e| model_error(&args.model, e))?
+    .flutter;
+    let minimum = r
+        .minimum
+        .and_then(|m| m.flutter.map(|f| (m.amplitude_ratio, f.speed)));
+    let d = data::LcoData {
+        points: r
+            .points
+            .iter()
+            .map(|p| data::LcoPoint {
+                amplitude_ratio: p.amplitude_ratio,
+                speed: p.flutter.map(|f| f.speed),
+                frequency_hz: p.flutter.map(|f| f.frequency_hz),
+                stable: p.stable,
+            })
+            .collect(),
+        minimum,
+        linear_flutter_speed: linear.map(|f| f.speed),
+        title: format!(
+            "Describing-function LCO: {} (s = {}°)",
+            args.model.display(),
+            freeplay.gap_deg
+        ),
+    };
+    freeplay_plot::lco(&d, &path).map_err(plot_error)?;
+    finish(
+        &args.out,
+        &path,
+        json!({"figure": "lco",
+               "minimum": minimum.map(|(a, u)| json!({"amplitude_ratio": a, "speed": u})),
+               "linear_flutter_speed": d.linear_flutter_speed,
+               "points": d.points.iter().map(|p| json!({
+                   "amplitude_ratio": p.amplitude_ratio, "speed": p.speed,
+                   "frequency_hz": p.frequency_hz, "stable": p.stable})).collect::<Vec<_>>()}),
+    )
 }

@@ -1,0 +1,433 @@
+//! What the figures show, and readers of the Parquet files that hold it.
+//!
+//! - sweep datasets `DIR/map/part-*.parquet` and `DIR/bifurcation/part-*.parquet`
+//!   (schema in `crates/sweep/src/output.rs`), with their key–value metadata;
+//! - runs `RUN.parquet` of `freeplay simulate --output` (columns `t`, `alpha`,
+//!   `alpha_dot`, `h`, `h_dot`, SI units and radians; metadata `velocity`, `a0_ratio`,
+//!   `gap_rad`, `transient`, optionally prefixed by `freeplay.`).
+//!
+//! The frequency-domain data ([`VgData`], [`LcoData`]) are filled by the caller from the
+//! core flutter API.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+
+use parquet::file::reader::{FileReader, SerializedFileReader};
+use parquet::record::Field;
+
+use crate::PlotError;
+
+/// Metadata key of the resolved sweep spec (JSON).
+pub const SPEC_KEY: &str = "freeplay.spec";
+/// Metadata key of the model (JSON).
+pub const MODEL_KEY: &str = "freeplay.model";
+/// Optional metadata key of the linear flutter speed (m/s), if a writer records it.
+pub const FLUTTER_KEY: &str = "freeplay.flutter_speed";
+
+/// One grid point of a stability map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapPoint {
+    /// Airspeed, m/s.
+    pub velocity: f64,
+    /// α₀/s.
+    pub a0_ratio: f64,
+    /// `damped`, `lco`, `periodic`, `chaotic`, `divergent`, or `None` when failed.
+    pub class: Option<String>,
+    /// Period n of a periodic orbit.
+    pub period: Option<i32>,
+    /// max |α|/s after the transient.
+    pub pitch_amplitude_ratio: Option<f64>,
+    /// Dominant frequency, Hz.
+    pub frequency_hz: Option<f64>,
+}
+
+/// A stability map dataset.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MapData {
+    /// Every grid point.
+    pub points: Vec<MapPoint>,
+    /// The key–value metadata of the first chunk.
+    pub metadata: BTreeMap<String, String>,
+    /// The linear flutter speed, m/s (a vertical line), when known.
+    pub flutter_speed: Option<f64>,
+    /// Figure title.
+    pub title: String,
+}
+
+/// One α at α̇ = 0 of a bifurcation dataset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BifurcationPoint {
+    /// Airspeed, m/s.
+    pub velocity: f64,
+    /// α₀/s of the branch.
+    pub a0_ratio: f64,
+    /// `none`, `up` or `down`.
+    pub branch: String,
+    /// α/s at α̇ = 0.
+    pub alpha_ratio: f64,
+}
+
+/// A bifurcation dataset.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BifurcationData {
+    /// Every α/s at α̇ = 0.
+    pub points: Vec<BifurcationPoint>,
+    /// The key–value metadata of the first chunk.
+    pub metadata: BTreeMap<String, String>,
+    /// The linear flutter speed, m/s, when known.
+    pub flutter_speed: Option<f64>,
+    /// Figure title.
+    pub title: String,
+}
+
+/// A time response.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunData {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// Pitch α, rad.
+    pub alpha: Vec<f64>,
+    /// Pitch rate α̇, rad/s.
+    pub alpha_dot: Vec<f64>,
+    /// Plunge h, m (positive down).
+    pub h: Vec<f64>,
+    /// Plunge rate ḣ, m/s.
+    pub h_dot: Vec<f64>,
+    /// Freeplay half-gap s, rad (α is shown as α/s when known).
+    pub gap_rad: Option<f64>,
+    /// Start of the analysed part, s (phase planes and spectrum use t ≥ transient).
+    pub transient: f64,
+    /// Airspeed, m/s.
+    pub velocity: Option<f64>,
+    /// α₀/s.
+    pub a0_ratio: Option<f64>,
+    /// Figure title.
+    pub title: String,
+}
+
+/// One V-g branch (one structural mode tracked over the reduced-frequency sweep).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct VgCurve {
+    /// Mode number (1-based) shown in the legend.
+    pub mode: usize,
+    /// Airspeed, m/s.
+    pub speed: Vec<f64>,
+    /// Frequency, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// Required structural damping g.
+    pub damping: Vec<f64>,
+}
+
+/// V-g and V-f diagrams.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct VgData {
+    /// The branches.
+    pub curves: Vec<VgCurve>,
+    /// The model's structural damping g = 2ζ (the flutter line), drawn as a line.
+    pub structural_damping: f64,
+    /// The flutter point (speed m/s, frequency Hz).
+    pub flutter: Option<(f64, f64)>,
+    /// Static divergence speed, m/s.
+    pub divergence_speed: Option<f64>,
+    /// Figure title.
+    pub title: String,
+}
+
+/// One describing-function amplitude.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LcoPoint {
+    /// A/s.
+    pub amplitude_ratio: f64,
+    /// LCO (flutter) speed of the equivalent linear model, m/s.
+    pub speed: Option<f64>,
+    /// LCO frequency, Hz.
+    pub frequency_hz: Option<f64>,
+    /// Stable where the speed grows with amplitude.
+    pub stable: Option<bool>,
+}
+
+/// Describing-function LCO speeds and frequencies against amplitude.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LcoData {
+    /// The amplitudes.
+    pub points: Vec<LcoPoint>,
+    /// The minimum LCO speed (A/s, m/s).
+    pub minimum: Option<(f64, f64)>,
+    /// The linear flutter speed of the model without freeplay, m/s.
+    pub linear_flutter_speed: Option<f64>,
+    /// Figure title.
+    pub title: String,
+}
+
+/// The rows of one Parquet file as (column name, value) lists, and its metadata.
+type Table = (BTreeMap<String, String>, Vec<Vec<(String, Field)>>);
+
+fn parquet_error(path: &Path) -> impl Fn(parquet::errors::ParquetError) -> PlotError + '_ {
+    move |e| PlotError::Data(format!("{}: {e}", path.display()))
+}
+
+fn read_table(path: &Path) -> Result<Table, PlotError> {
+    let file = File::open(path).map_err(|e| PlotError::Io(format!("{}: {e}", path.display())))?;
+    let reader = SerializedFileReader::new(file).map_err(parquet_error(path))?;
+    let kv = reader
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .map(|kv| {
+            kv.iter()
+                .filter_map(|k| Some((k.key.clone(), k.value.clone()?)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut rows = Vec::new();
+    for row in reader.get_row_iter(None).map_err(parquet_error(path))? {
+        let row = row.map_err(parquet_error(path))?;
+        rows.push(
+            row.get_column_iter()
+                .map(|(k, v)| (k.clone(), v.clone()))
+                .collect(),
+        );
+    }
+    Ok((kv, rows))
+}
+
+fn field<'a>(row: &'a [(String, Field)], name: &str) -> Option<&'a Field> {
+    row.iter().find(|(k, _)| k == name).map(|(_, v)| v)
+}
+
+fn f64_of(row: &[(String, Field)], name: &str) -> Option<f64> {
+    match field(row, name)? {
+        Field::Double(v) => Some(*v),
+        Field::Float(v) => Some(f64::from(*v)),
+        Field::Int(v) => Some(f64::from(*v)),
+        Field::Long(v) => Some(*v as f64),
+        _ => None,
+    }
+}
+
+fn str_of(row: &[(String, Field)], name: &str) -> Option<String> {
+    match field(row, name)? {
+        Field::Str(s) => Some(s.clone()),
+        _ => None,
+    }
+}
+
+fn required(row: &[(String, Field)], name: &str, path: &Path) -> Result<f64, PlotError> {
+    f64_of(row, name).ok_or_else(|| {
+        PlotError::Data(format!(
+            "{}: column `{name}` missing or not a number",
+            path.display()
+        ))
+    })
+}
+
+/// The `part-*.parquet` files of `DIR/table/`, in order (temporary names skipped).
+pub fn part_files(dir: &Path, table: &str) -> Result<Vec<PathBuf>, PlotError> {
+    let sub = dir.join(table);
+    let entries = std::fs::read_dir(&sub).map_err(|e| {
+        PlotError::Io(format!(
+            "{}: {e} (is {} a sweep output directory?)",
+            sub.display(),
+            dir.display()
+        ))
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("part-") && n.ends_with(".parquet"))
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(PlotError::Data(format!(
+            "{}: no part-*.parquet files",
+            sub.display()
+        )));
+    }
+    Ok(files)
+}
+
+/// The sweep's name from its resolved spec, for titles.
+fn spec_title(metadata: &BTreeMap<String, String>, fallback: &str) -> String {
+    metadata
+        .get(SPEC_KEY)
+        .and_then(|s| serde_json::from_str::<serde_json::Value>(s).ok())
+        .and_then(|v| v.get("name").and_then(|n| n.as_str()).map(str::to_string))
+        .unwrap_or_else(|| fallback.to_string())
+}
+
+fn recorded_flutter(metadata: &BTreeMap<String, String>) -> Option<f64> {
+    metadata
+        .get(FLUTTER_KEY)
+        .and_then(|s| s.trim().parse().ok())
+        .filter(|v: &f64| v.is_finite() && *v > 0.0)
+}
+
+/// Read the map table of a sweep output directory.
+pub fn read_map(dir: &Path) -> Result<MapData, PlotError> {
+    let mut data = MapData::default();
+    for (i, path) in part_files(dir, "map")?.iter().enumerate() {
+        let (kv, rows) = read_table(path)?;
+        if i == 0 {
+            data.metadata = kv;
+        }
+        for row in rows {
+            data.points.push(MapPoint {
+                velocity: required(&row, "velocity", path)?,
+                a0_ratio: required(&row, "a0_ratio", path)?,
+                class: str_of(&row, "class"),
+                period: f64_of(&row, "period").map(|p| p as i32),
+                pitch_amplitude_ratio: f64_of(&row, "pitch_amplitude_ratio"),
+                frequency_hz: f64_of(&row, "frequency_hz"),
+            });
+        }
+    }
+    data.flutter_speed = recorded_flutter(&data.metadata);
+    data.title = spec_title(&data.metadata, &dir.display().to_string());
+    Ok(data)
+}
+
+/// Read the bifurcation table of a sweep output directory.
+pub fn read_bifurcation(dir: &Path) -> Result<BifurcationData, PlotError> {
+    let mut data = BifurcationData::default();
+    for (i, path) in part_files(dir, "bifurcation")?.iter().enumerate() {
+        let (kv, rows) = read_table(path)?;
+        if i == 0 {
+            data.metadata = kv;
+        }
+        for row in rows {
+            data.points.push(BifurcationPoint {
+                velocity: required(&row, "velocity", path)?,
+                a0_ratio: required(&row, "a0_ratio", path)?,
+                branch: str_of(&row, "branch").unwrap_or_else(|| "none".into()),
+                alpha_ratio: required(&row, "alpha_ratio", path)?,
+            });
+        }
+    }
+    data.flutter_speed = recorded_flutter(&data.metadata);
+    data.title = spec_title(&data.metadata, &dir.display().to_string());
+    Ok(data)
+}
+
+/// A metadata value under `name` or `freeplay.name`.
+fn meta<'a>(kv: &'a BTreeMap<String, String>, name: &str) -> Option<&'a String> {
+    kv.get(name).or_else(|| kv.get(&format!("freeplay.{name}")))
+}
+
+fn meta_f64(kv: &BTreeMap<String, String>, name: &str) -> Option<f64> {
+    meta(kv, name)
+        .and_then(|s| s.trim().parse().ok())
+        .filter(|v: &f64| v.is_finite())
+}
+
+/// Read a run file of `freeplay simulate --output`.
+pub fn read_run(path: &Path) -> Result<(RunData, BTreeMap<String, String>), PlotError> {
+    let (kv, rows) = read_table(path)?;
+    if rows.is_empty() {
+        return Err(PlotError::Data(format!("{}: no rows", path.display())));
+    }
+    let mut run = RunData::default();
+    for row in &rows {
+        run.t.push(required(row, "t", path)?);
+        run.alpha.push(required(row, "alpha", path)?);
+        run.alpha_dot.push(required(row, "alpha_dot", path)?);
+        run.h.push(required(row, "h", path)?);
+        run.h_dot.push(required(row, "h_dot", path)?);
+    }
+    run.gap_rad = meta_f64(&kv, "gap_rad").filter(|g| *g > 0.0);
+    run.transient = meta_f64(&kv, "transient").unwrap_or(0.0);
+    run.velocity = meta_f64(&kv, "velocity");
+    run.a0_ratio = meta_f64(&kv, "a0_ratio");
+    let name = path
+        .file_stem()
+        .and_then(|n| n.to_str())
+        .unwrap_or("run")
+        .to_string();
+    run.title = match (run.velocity, run.a0_ratio) {
+        (Some(u), Some(r)) => format!("{name}: U = {u} m/s, α₀/s = {r}"),
+        (Some(u), None) => format!("{name}: U = {u} m/s"),
+        _ => name,
+    };
+    Ok((run, kv))
+}
+
+/// One-sided amplitude spectrum of `y(t)` for `t ≥ t0`: the signal is resampled onto a
+/// uniform grid (linear interpolation, power-of-two length), its mean removed, a Hann
+/// window applied. Returns (frequency Hz, amplitude), without the DC bin.
+pub fn spectrum(t: &[f64], y: &[f64], t0: f64) -> Vec<(f64, f64)> {
+    use rustfft::{num_complex::Complex, FftPlanner};
+    let pairs: Vec<(f64, f64)> = t
+        .iter()
+        .zip(y)
+        .filter(|(t, y)| **t >= t0 && t.is_finite() && y.is_finite())
+        .map(|(t, y)| (*t, *y))
+        .collect();
+    if pairs.len() < 8 {
+        return Vec::new();
+    }
+    let (ta, tb) = (pairs[0].0, pairs[pairs.len() - 1].0);
+    if tb <= ta {
+        return Vec::new();
+    }
+    let n = pairs.len().next_power_of_two().clamp(256, 1 << 16);
+    let dt = (tb - ta) / (n - 1) as f64;
+    let mut samples = Vec::with_capacity(n);
+    let mut j = 0;
+    for i in 0..n {
+        let ti = ta + i as f64 * dt;
+        while j + 2 < pairs.len() && pairs[j + 1].0 < ti {
+            j += 1;
+        }
+        let (t1, y1) = pairs[j];
+        let (t2, y2) = pairs[(j + 1).min(pairs.len() - 1)];
+        let v = if t2 > t1 {
+            y1 + (y2 - y1) * ((ti - t1) / (t2 - t1)).clamp(0.0, 1.0)
+        } else {
+            y1
+        };
+        samples.push(v);
+    }
+    let mean = samples.iter().sum::<f64>() / n as f64;
+    let mut buf: Vec<Complex<f64>> = samples
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let w = 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / (n - 1) as f64).cos();
+            Complex::new((v - mean) * w, 0.0)
+        })
+        .collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    let df = 1.0 / (n as f64 * dt);
+    // Amplitude of a sinusoid: 2|X|/Σw, Σw = n/2 for the Hann window.
+    buf.iter()
+        .take(n / 2)
+        .enumerate()
+        .skip(1)
+        .map(|(k, c)| (k as f64 * df, 4.0 * c.norm() / n as f64))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spectrum_peaks_at_the_frequency_of_a_sine() {
+        let t: Vec<f64> = (0..4000).map(|i| i as f64 * 5e-4).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|t| 3.0 * (std::f64::consts::TAU * 50.0 * t).sin() + 1.0)
+            .collect();
+        let s = spectrum(&t, &y, 0.5);
+        let peak = s
+            .iter()
+            .cloned()
+            .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        assert!((peak.0 - 50.0).abs() < 2.0, "peak at {} Hz", peak.0);
+        assert!((peak.1 - 3.0).abs() < 0.6, "amplitude {}", peak.1);
+    }
+}

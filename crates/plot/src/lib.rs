@@ -1,0 +1,101 @@
+//! Figures of freeplay: stability maps, bifurcation diagrams, time histories with phase
+//! planes and spectra, V-g/V-f diagrams and describing-function LCO diagrams.
+//!
+//! Rendered with plotters to PNG or SVG (chosen by the output file's extension) with a
+//! bundled font (DejaVu Sans, `assets/`), so no system font is needed. Library only: the
+//! data come from [`data`]'s readers or from the caller (frequency-domain results).
+
+pub mod data;
+mod draw;
+
+use std::path::Path;
+
+pub use data::{
+    read_bifurcation, read_map, read_run, spectrum, BifurcationData, BifurcationPoint, LcoData,
+    LcoPoint, MapData, MapPoint, RunData, VgCurve, VgData,
+};
+
+/// Errors of reading data or rendering a figure.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// A file could not be read or written.
+    #[error("{0}")]
+    Io(String),
+    /// The data are missing or malformed.
+    #[error("{0}")]
+    Data(String),
+    /// The output file's extension is neither `.png` nor `.svg`.
+    #[error("{0}: unsupported figure format (use a .png or .svg file name)")]
+    Format(String),
+    /// Drawing failed.
+    #[error("drawing {path}: {message}")]
+    Draw {
+        /// The output file.
+        path: String,
+        /// What plotters reported.
+        message: String,
+    },
+}
+
+/// Output format of a figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Raster (RGB, 8 bit).
+    Png,
+    /// Vector.
+    Svg,
+}
+
+impl Format {
+    /// The format of a file name (`.png` or `.svg`, any case).
+    pub fn of(path: &Path) -> Result<Format, PlotError> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("png") => Ok(Format::Png),
+            Some("svg") => Ok(Format::Svg),
+            _ => Err(PlotError::Format(path.display().to_string())),
+        }
+    }
+}
+
+/// Figure size in pixels (width, height).
+pub type Size = (u32, u32);
+
+/// Default size of the stability map and bifurcation diagram.
+pub const MAP_SIZE: Size = (1200, 800);
+/// Default size of the run figure (3 × 2 panels).
+pub const RUN_SIZE: Size = (1400, 1300);
+/// Default size of the V-g and LCO figures (2 panels stacked).
+pub const STACKED_SIZE: Size = (1200, 1000);
+
+/// Draw the stability map to `path` (PNG or SVG).
+pub fn map(data: &MapData, path: &Path) -> Result<(), PlotError> {
+    draw::render(&draw::Map(data), path, MAP_SIZE)
+}
+
+/// Draw the bifurcation diagram (α/s at α̇ = 0 against airspeed) to `path`.
+pub fn bifurcation(data: &BifurcationData, path: &Path) -> Result<(), PlotError> {
+    draw::render(&draw::Bifurcation(data), path, MAP_SIZE)
+}
+
+/// Draw a run: α and h against time, phase planes after the transient, spectra.
+pub fn run(data: &RunData, path: &Path) -> Result<(), PlotError> {
+    if data.t.len() < 2 {
+        return Err(PlotError::Data("a run needs at least 2 samples".into()));
+    }
+    draw::render(&draw::Run(data), path, RUN_SIZE)
+}
+
+/// Draw the V-g (damping) and V-f (frequency) diagrams.
+pub fn vg(data: &VgData, path: &Path) -> Result<(), PlotError> {
+    draw::render(&draw::Vg(data), path, STACKED_SIZE)
+}
+
+/// Draw the describing-function LCO speed and frequency against A/s.
+pub fn lco(data: &LcoData, path: &Path) -> Result<(), PlotError> {
+    draw::render(&draw::Lco(data), path, STACKED_SIZE)
+}
