@@ -206,12 +206,14 @@ impl<'s, 'a> PkSolver<'s, 'a> {
             return Ok(&self.nodes[0].1 * Complex64::new(1.0 - t, 0.0)
                 + &self.nodes[1].1 * Complex64::new(t, 0.0));
         }
-        // Log-spaced nodes 1..n: 4-point Lagrange in ln k.
+        // Log-spaced nodes 1..n: 4-point Lagrange in ln k on the stencil centred on the
+        // interval [nodes[i], nodes[i + 1]] that contains k.
         let x = k.ln();
-        let i = self.nodes[1..].partition_point(|(kn, _)| *kn <= k); // nodes[1 + i - 1] <= k
-        let lo = (i as isize - 1).clamp(0, (n - 1 - 4) as isize) as usize + 1;
+        let i = self.nodes[1..].partition_point(|(kn, _)| *kn <= k);
+        let lo = (i as isize - 1).clamp(1, n as isize - 4) as usize;
         let xs: Vec<f64> = (lo..lo + 4).map(|j| self.nodes[j].0.ln()).collect();
-        let mut out = DMatrix::<Complex64>::zeros(self.nodes[0].1.nrows(), self.nodes[0].1.ncols());
+        let (rows, cols) = self.nodes[0].1.shape();
+        let mut out = DMatrix::<Complex64>::zeros(rows, cols);
         for a in 0..4 {
             let mut w = 1.0;
             for b in 0..4 {
@@ -559,6 +561,39 @@ pub fn pk(
                 r.crossings.clear();
             }
             Ok(r)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flutter::tests::{hodges, model};
+    use crate::flutter::Order;
+    use crate::model::LiftDeficiency;
+    use crate::Airfoil;
+
+    /// The sweep's interpolated Q̄(k) (cubic in ln k, 20 nodes per decade) against the exact
+    /// one at midpoints between nodes, Theodorsen (exact C(k)) and the seed DLM: within
+    /// 1e-4 of ‖Q̄‖ (measured 2.6e-5 and 3.4e-5; the cubic error is ~h⁴·|d⁴Q/d(ln k)⁴|
+    /// with h = ln 10/20 = 0.115; k < 0.01, linear to Q̄(0), excluded).
+    #[test]
+    fn interpolated_aero_is_accurate() {
+        let dlm = Airfoil::new(&model("rigid-ka2400")).unwrap();
+        for airfoil in [hodges(LiftDeficiency::Exact), dlm] {
+            let system = FlutterSystem::new(&airfoil, Order::Reduced);
+            let table = AeroTable::new();
+            let options = PkOptions::default();
+            let solver = PkSolver::new(&system, &table, 0.0, &options, 2.0).unwrap();
+            let mut worst: f64 = 0.0;
+            for w in solver.nodes[1..].windows(2).step_by(3) {
+                let k = (w[0].0 * w[1].0).sqrt();
+                let exact = solver.aero(k, true).unwrap();
+                let approx = solver.aero(k, false).unwrap();
+                worst = worst.max((&approx - &exact).norm() / exact.norm());
+            }
+            eprintln!("worst interpolation error {worst:.2e}");
+            assert!(worst < 1e-4, "{worst}");
         }
     }
 }
