@@ -717,4 +717,40 @@ mod tests {
         assert!(third.complete);
         std::fs::remove_dir_all(&out).unwrap();
     }
+
+    /// With `"mach": "matched"` each velocity gets its own aerodynamic fit (built once, on
+    /// first use, shared by that velocity's points).
+    #[test]
+    fn matched_mach_fits_per_velocity() {
+        let model = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps/models/rigid-ka2400.json"),
+        )
+        .unwrap()
+        .replace("\"mach\": 0.0", "\"mach\": \"matched\"");
+        assert!(model.contains("matched"));
+        let text = format!(
+            r#"{{"name": "matched", "model": {model},
+                "velocity": {{"values": [120, 140]}}, "a0_ratio": {{"values": [1, 2]}},
+                "duration": 0.3, "transient": 0.1}}"#
+        );
+        let sweep = Sweep::from_json(&text, Path::new(".")).unwrap();
+        let aero = Aero::new(&sweep).unwrap();
+        assert!(aero.fixed_rfa.is_none());
+        let a = aero.system(0).unwrap();
+        let b = aero.system(0).unwrap();
+        assert!(Arc::ptr_eq(&a, &b), "one system per velocity");
+        let out =
+            std::env::temp_dir().join(format!("freeplay-sweep-matched-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let options = RunOptions {
+            out: out.clone(),
+            threads: 2,
+            resume: false,
+            shard: Shard::default(),
+        };
+        let summary = run(&sweep, &options, &Silent).unwrap();
+        assert_eq!(summary.points_computed, 4);
+        assert_eq!(summary.failed(), 0, "{}", summary.counts);
+        std::fs::remove_dir_all(&out).unwrap();
+    }
 }
