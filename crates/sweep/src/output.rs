@@ -429,6 +429,29 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), SweepError> {
     sync_dir(dir).map_err(io)
 }
 
+/// The time-history table of one run (`freeplay simulate --output RUN.parquet`).
+pub const RUN_SCHEMA: &str = "message run {
+  REQUIRED DOUBLE t;
+  REQUIRED DOUBLE alpha;
+  REQUIRED DOUBLE alpha_dot;
+  REQUIRED DOUBLE h;
+  REQUIRED DOUBLE h_dot;
+  REQUIRED DOUBLE w_le;
+}";
+
+/// Write a run's samples `[t, α, α̇, h, ḣ, w_le]` (SI units, radians) to `path`
+/// atomically, zstd, with the run's parameters as key–value metadata.
+pub fn write_run(
+    path: &Path,
+    samples: &[[f64; 6]],
+    metadata: &[(String, String)],
+) -> Result<(), SweepError> {
+    let columns = (0..6)
+        .map(|c| Column::F64(samples.iter().map(|s| Some(s[c])).collect()))
+        .collect();
+    write_file(path, RUN_SCHEMA, columns, metadata)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -508,27 +531,4 @@ mod tests {
         assert_eq!(Counts::from_json(&c.to_json().to_string()), Some(c.clone()));
         assert_eq!(c.total(), 3);
     }
-}
-
-/// The time-history table of one run (`freeplay simulate --output RUN.parquet`).
-pub const RUN_SCHEMA: &str = "message run {
-  REQUIRED DOUBLE t;
-  REQUIRED DOUBLE alpha;
-  REQUIRED DOUBLE alpha_dot;
-  REQUIRED DOUBLE h;
-  REQUIRED DOUBLE h_dot;
-  REQUIRED DOUBLE w_le;
-}";
-
-/// Write a run's samples `[t, α, α̇, h, ḣ, w_le]` (SI units, radians) to `path`
-/// atomically, zstd, with the run's parameters as key–value metadata.
-pub fn write_run(
-    path: &Path,
-    samples: &[[f64; 6]],
-    metadata: &[(String, String)],
-) -> Result<(), SweepError> {
-    let columns = (0..6)
-        .map(|c| Column::F64(samples.iter().map(|s| Some(s[c])).collect()))
-        .collect();
-    write_file(path, RUN_SCHEMA, columns, metadata)
 }
