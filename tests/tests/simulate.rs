@@ -115,3 +115,59 @@ fn simulate_classifies_the_seed_cases() {
     assert!(chaotic["period"].is_null());
     assert!(chaotic["largest_lyapunov"].as_f64().unwrap() > 0.0);
 }
+
+/// `--output` writes the time history as Parquet: the six columns, one row per output
+/// sample (2 s at 1e-4 s: 20 001 rows), the run's parameters as key–value metadata, and
+/// values consistent with the JSON summary (max |α|/s after the transient, 1e-12).
+#[test]
+fn simulate_output_parquet() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let path = common::temp_file("run.parquet", "");
+    let v = run_json(&[
+        "simulate",
+        "sweeps/models/rigid-ka2400.json",
+        "--velocity",
+        "180",
+        "--a0-ratio",
+        "2",
+        "--output",
+        path.to_str().unwrap(),
+        "--json",
+    ]);
+    let reader = SerializedFileReader::new(std::fs::File::open(&path).unwrap()).unwrap();
+    let meta = reader.metadata().file_metadata();
+    let names: Vec<&str> = meta
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name())
+        .collect();
+    assert_eq!(names, ["t", "alpha", "alpha_dot", "h", "h_dot", "w_le"]);
+    assert_eq!(meta.num_rows(), 20_001);
+    let kv: std::collections::HashMap<String, String> = meta
+        .key_value_metadata()
+        .unwrap()
+        .iter()
+        .map(|k| (k.key.clone(), k.value.clone().unwrap_or_default()))
+        .collect();
+    assert_eq!(kv["velocity"], "180");
+    assert_eq!(kv["class"], "\"lco\"");
+    let gap: f64 = kv["gap_rad"].parse().unwrap();
+    let mut max_alpha: f64 = 0.0;
+    for row in reader.get_row_iter(None).unwrap() {
+        let row = row.unwrap();
+        let cols: Vec<f64> = row
+            .get_column_iter()
+            .map(|(_, f)| match f {
+                Field::Double(x) => *x,
+                other => panic!("{other:?}"),
+            })
+            .collect();
+        if cols[0] >= 1.0 {
+            max_alpha = max_alpha.max(cols[1].abs());
+        }
+    }
+    let expected = v["pitch_amplitude_ratio"].as_f64().unwrap();
+    assert!((max_alpha / gap - expected).abs() < 1e-12 * expected);
+}

@@ -36,6 +36,10 @@ pub struct Args {
     /// Keep every structural DOF (no modal truncation) instead of the fictitious-mass modes.
     #[arg(long)]
     pub full_order: bool,
+    /// Write the time history (t, alpha, alpha_dot, h, h_dot, w_le; SI units, radians) as
+    /// Parquet, with the run's parameters as key–value metadata.
+    #[arg(long)]
+    pub output: Option<PathBuf>,
 }
 
 /// Simulate from the seed's initial condition and report the response.
@@ -78,6 +82,30 @@ pub fn run(args: &Args) -> Result<()> {
         Stop::Divergent => "divergent",
     };
     let class = response.class.map(serde_json::to_value).transpose()?;
+    if let Some(path) = &args.output {
+        let rows: Vec<[f64; 6]> = sim
+            .samples
+            .iter()
+            .map(|s| [s.t, s.alpha, s.alpha_dot, s.h, s.h_dot, s.w_le])
+            .collect();
+        let metadata: Vec<(String, String)> = [
+            ("velocity", args.velocity.to_string()),
+            ("a0_ratio", args.a0_ratio.to_string()),
+            ("gap_rad", gap.to_string()),
+            ("duration", args.duration.to_string()),
+            ("transient", args.transient.to_string()),
+            ("full_order", args.full_order.to_string()),
+            ("stop", stop.to_string()),
+            ("class", class.as_ref().map_or("null".into(), |c| c.to_string())),
+            ("model", serde_json::to_string(&spec)?),
+            ("freeplay_version", env!("CARGO_PKG_VERSION").to_string()),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
+        freeplay_sweep::output::write_run(path, &rows, &metadata)
+            .map_err(|e| InputError(format!("--output: {e}")))?;
+    }
     if args.json {
         let out = json!({
             "velocity": args.velocity,
