@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::data::{spectrum, BifurcationData, LcoData, MapData, RunData, VgData};
-use crate::{Format, PlotError, Size};
+use crate::{Format, PlotError, Rendered, Size};
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 type Chart<'a, 'b, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
@@ -46,7 +46,11 @@ pub(crate) trait Figure {
 }
 
 /// Render `figure` to `path` (format by extension) at `size`.
-pub(crate) fn render<F: Figure>(figure: &F, path: &Path, size: Size) -> Result<(), PlotError> {
+pub(crate) fn render<F: Figure>(
+    figure: &F,
+    path: &Path,
+    size: Size,
+) -> Result<Rendered, PlotError> {
     let format = Format::of(path)?;
     register_font()?;
     let draw_error = |e: Box<dyn std::error::Error>| PlotError::Draw {
@@ -59,19 +63,39 @@ pub(crate) fn render<F: Figure>(figure: &F, path: &Path, size: Size) -> Result<(
     }
     match format {
         Format::Png => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| draw_error(e.into()))?;
-            figure.draw(&root).map_err(draw_error)?;
-            root.present().map_err(|e| draw_error(e.into()))?;
+            let mut buf = vec![255u8; size.0 as usize * size.1 as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+                root.fill(&WHITE).map_err(|e| draw_error(e.into()))?;
+                figure.draw(&root).map_err(draw_error)?;
+                root.present().map_err(|e| draw_error(e.into()))?;
+            }
+            let rendered = Rendered::of_rgb(&buf, size);
+            image::save_buffer_with_format(
+                path,
+                &buf,
+                size.0,
+                size.1,
+                image::ColorType::Rgb8,
+                image::ImageFormat::Png,
+            )
+            .map_err(|e| PlotError::Io(format!("{}: {e}", path.display())))?;
+            Ok(rendered)
         }
         Format::Svg => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| draw_error(e.into()))?;
-            figure.draw(&root).map_err(draw_error)?;
-            root.present().map_err(|e| draw_error(e.into()))?;
+            let mut text = String::new();
+            {
+                let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+                root.fill(&WHITE).map_err(|e| draw_error(e.into()))?;
+                figure.draw(&root).map_err(draw_error)?;
+                root.present().map_err(|e| draw_error(e.into()))?;
+            }
+            let rendered = Rendered::of_svg(&text, size);
+            std::fs::write(path, text)
+                .map_err(|e| PlotError::Io(format!("{}: {e}", path.display())))?;
+            Ok(rendered)
         }
     }
-    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------
@@ -452,7 +476,7 @@ impl Figure for Bifurcation<'_> {
         ys.extend([-1.0, 1.0]);
         let y = range(ys, 0.05);
         let mut ch = chart(&body, "", x, y)?;
-        mesh(&mut ch, "Airspeed U (m/s)", "Pitch α/s at α̇ = 0")?;
+        mesh(&mut ch, "Airspeed U (m/s)", "Pitch α/s at dα/dt = 0")?;
         // One colour per (α₀/s, branch) group.
         let mut groups: Vec<(f64, String)> = Vec::new();
         for p in &data.points {
@@ -507,8 +531,12 @@ impl Figure for Run<'_> {
         let body = titled(root, &d.title)?;
         let panels = body.split_evenly((3, 2));
         let (scale, a_label, ad_label) = match d.gap_rad {
-            Some(s) => (1.0 / s, "Pitch α/s", "α̇/s (1/s)"),
-            None => (180.0 / std::f64::consts::PI, "Pitch α (deg)", "α̇ (deg/s)"),
+            Some(s) => (1.0 / s, "Pitch α/s", "Pitch rate (dα/dt)/s (1/s)"),
+            None => (
+                180.0 / std::f64::consts::PI,
+                "Pitch α (deg)",
+                "Pitch rate dα/dt (deg/s)",
+            ),
         };
         let alpha: Vec<f64> = d.alpha.iter().map(|a| a * scale).collect();
         let alpha_dot: Vec<f64> = d.alpha_dot.iter().map(|a| a * scale).collect();
@@ -545,7 +573,14 @@ impl Figure for Run<'_> {
         let phase_caption = format!("after t = {t0} s");
         for (panel, x, y, xl, yl, color) in [
             (&panels[2], &alpha, &alpha_dot, a_label, ad_label, blue),
-            (&panels[3], &h, h_dot, "Plunge h (mm)", "ḣ (m/s)", red),
+            (
+                &panels[3],
+                &h,
+                h_dot,
+                "Plunge h (mm)",
+                "Plunge rate dh/dt (m/s)",
+                red,
+            ),
         ] {
             let xr = range(idx.iter().map(|&i| x[i]), 0.05);
             let yr = range(idx.iter().map(|&i| y[i]), 0.05);
@@ -579,7 +614,7 @@ impl Figure for Run<'_> {
                 nyquist.min(500.0)
             };
             let top = if peak.1 > 0.0 { peak.1 * 2.0 } else { 1.0 };
-            let floor = top * 1e-6;
+            let floor = top * 1e-4;
             let caption = if peak.1 > 0.0 {
                 format!("spectrum of {what}: peak {:.1} Hz", peak.0)
             } else {
@@ -600,6 +635,7 @@ impl Figure for Run<'_> {
                 .axis_desc_style(font(AXIS))
                 .light_line_style(RGBColor(235, 235, 235))
                 .bold_line_style(RGBColor(205, 205, 205))
+                .x_label_formatter(&|v| tick(*v))
                 .y_label_formatter(&|v| format!("{v:.0e}"))
                 .draw()?;
             ch.draw_series(LineSeries::new(

@@ -8,7 +8,7 @@ use freeplay_core::flutter::{
     describing_function_lco, divergence, vg, AeroTable, FlutterSystem, LcoOptions, Order, VgOptions,
 };
 use freeplay_core::{Airfoil, ModelSpec};
-use freeplay_plot::{data, PlotError};
+use freeplay_plot::{data, PlotError, Rendered};
 use serde_json::{json, Value};
 
 use super::flutter::{airfoil, model_error, OrderArg};
@@ -157,9 +157,15 @@ fn out_path(out: &OutArgs, default: PathBuf) -> Result<PathBuf> {
     Ok(path)
 }
 
-fn finish(out: &OutArgs, path: &Path, mut summary: Value) -> Result<()> {
+fn finish(out: &OutArgs, path: &Path, rendered: &Rendered, mut summary: Value) -> Result<()> {
     if out.json {
         summary["out"] = json!(path.display().to_string());
+        summary["image"] = json!({
+            "width": rendered.width,
+            "height": rendered.height,
+            "colours": rendered.colours,
+            "ink": rendered.ink,
+        });
         println!("{}", serde_json::to_string(&summary)?);
     } else {
         println!("{}", path.display());
@@ -214,7 +220,7 @@ fn map(args: &MapArgs) -> Result<()> {
         d.flutter_speed,
         &d.metadata,
     )?;
-    freeplay_plot::map(&d, &path).map_err(plot_error)?;
+    let rendered = freeplay_plot::map(&d, &path).map_err(plot_error)?;
     let mut counts = serde_json::Map::new();
     for p in &d.points {
         let k = p.class.clone().unwrap_or_else(|| "failed".into());
@@ -224,6 +230,7 @@ fn map(args: &MapArgs) -> Result<()> {
     finish(
         &args.out,
         &path,
+        &rendered,
         json!({"figure": "map", "title": d.title, "points": d.points.len(),
                "counts": counts, "flutter_speed": d.flutter_speed}),
     )
@@ -238,12 +245,13 @@ fn bifurcation(args: &DatasetArgs) -> Result<()> {
         d.flutter_speed,
         &d.metadata,
     )?;
-    freeplay_plot::bifurcation(&d, &path).map_err(plot_error)?;
+    let rendered = freeplay_plot::bifurcation(&d, &path).map_err(plot_error)?;
     let speeds: std::collections::BTreeSet<u64> =
         d.points.iter().map(|p| p.velocity.to_bits()).collect();
     finish(
         &args.out,
         &path,
+        &rendered,
         json!({"figure": "bifurcation", "title": d.title, "points": d.points.len(),
                "speeds": speeds.len(), "flutter_speed": d.flutter_speed}),
     )
@@ -258,7 +266,7 @@ fn run_figure(args: &RunArgs) -> Result<()> {
         }
         d.transient = t;
     }
-    freeplay_plot::run(&d, &path).map_err(plot_error)?;
+    let rendered = freeplay_plot::run(&d, &path).map_err(plot_error)?;
     let s = data::spectrum(&d.t, &d.alpha, d.transient);
     let peak = s
         .iter()
@@ -267,6 +275,7 @@ fn run_figure(args: &RunArgs) -> Result<()> {
     finish(
         &args.out,
         &path,
+        &rendered,
         json!({"figure": "run", "samples": d.t.len(), "transient": d.transient,
                "alpha_peak_hz": (peak.1 > 0.0).then_some(peak.0)}),
     )
@@ -296,10 +305,11 @@ fn vg_figure(args: &VgArgs) -> Result<()> {
         divergence_speed: div.map(|d| d.speed),
         title: format!("V-g and V-f: {}", args.model.display()),
     };
-    freeplay_plot::vg(&d, &path).map_err(plot_error)?;
+    let rendered = freeplay_plot::vg(&d, &path).map_err(plot_error)?;
     finish(
         &args.out,
         &path,
+        &rendered,
         json!({"figure": "vg", "flutter_speed": r.flutter.map(|f| f.speed),
                "flutter_frequency_hz": r.flutter.map(|f| f.frequency_hz),
                "divergence_speed": div.map(|d| d.speed), "branches": d.curves.len()}),
@@ -361,10 +371,11 @@ fn lco_figure(args: &LcoArgs) -> Result<()> {
             freeplay.gap_deg
         ),
     };
-    freeplay_plot::lco(&d, &path).map_err(plot_error)?;
+    let rendered = freeplay_plot::lco(&d, &path).map_err(plot_error)?;
     finish(
         &args.out,
         &path,
+        &rendered,
         json!({"figure": "lco",
                "minimum": minimum.map(|(a, u)| json!({"amplitude_ratio": a, "speed": u})),
                "linear_flutter_speed": d.linear_flutter_speed,
