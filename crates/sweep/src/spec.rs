@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use freeplay_classify::ClassifyOptions;
-use freeplay_core::response::ResponseOptions;
+use freeplay_core::response::{LyapunovSettings, ResponseOptions};
 use freeplay_core::{Airfoil, ModelSpec};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -46,6 +46,9 @@ pub struct SweepSpec {
     /// Integrator settings.
     #[serde(default)]
     pub integrator: IntegratorSpec,
+    /// Largest Lyapunov exponent for responses without a period.
+    #[serde(default)]
+    pub lyapunov: LyapunovSpec,
     /// Classifier settings overriding [`ClassifyOptions::default`] field by field.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub classifier: Option<Value>,
@@ -175,6 +178,65 @@ impl Default for IntegratorSpec {
             output_interval: d.output_interval,
             divergence_ratio: d.divergence_ratio,
         }
+    }
+}
+
+/// The largest Lyapunov exponent (two-trajectory Benettin estimate from the end of the run)
+/// computed for responses the Poincaré section leaves undecided; defaults are
+/// [`LyapunovSettings::default`]'s. `"enabled": false` never computes it (faster, but
+/// chaos is then recognised from the spectrum and the 0–1 test only).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LyapunovSpec {
+    /// Compute it at all.
+    pub enabled: bool,
+    /// Measured time, s.
+    pub duration: f64,
+    /// Time between renormalisations, s.
+    pub renorm_interval: f64,
+    /// Initial separation as a fraction of the state's norm.
+    pub separation_ratio: f64,
+}
+
+impl Default for LyapunovSpec {
+    fn default() -> Self {
+        let d = ResponseOptions::default().lyapunov;
+        let s = d.clone().unwrap_or_default();
+        LyapunovSpec {
+            enabled: d.is_some(),
+            duration: s.duration,
+            renorm_interval: s.renorm_interval,
+            separation_ratio: s.separation_ratio,
+        }
+    }
+}
+
+impl LyapunovSpec {
+    fn validate(&self) -> Result<(), SweepError> {
+        let l = self;
+        for (field, v, ok, rule) in [
+            ("duration", l.duration, l.duration > 0.0, "must be > 0 s"),
+            (
+                "renorm_interval",
+                l.renorm_interval,
+                l.renorm_interval > 0.0 && l.renorm_interval <= l.duration,
+                "must be in (0, duration]",
+            ),
+            (
+                "separation_ratio",
+                l.separation_ratio,
+                l.separation_ratio > 0.0 && l.separation_ratio < 1.0,
+                "must be in (0, 1)",
+            ),
+        ] {
+            if !(v.is_finite() && ok) {
+                return Err(SweepError::spec(
+                    &format!("lyapunov.{field}"),
+                    format!("{rule}, got {v}"),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -317,6 +379,7 @@ impl Sweep {
         let classify = resolve_classifier(spec.classifier.as_ref())?;
         spec.classifier =
             Some(serde_json::to_value(&classify).map_err(|e| SweepError::Other(e.to_string()))?);
+        spec.lyapunov.validate()?;
         let options = response_options(&spec, classify);
         options.validate().map_err(|e| {
             let msg = e.to_string();
@@ -385,6 +448,12 @@ fn response_options(spec: &SweepSpec, classify: ClassifyOptions) -> ResponseOpti
     options.rtol = spec.integrator.rtol;
     options.output_interval = spec.integrator.output_interval;
     options.classify = classify;
+    let l = &spec.lyapunov;
+    options.lyapunov = l.enabled.then_some(LyapunovSettings {
+        duration: l.duration,
+        renorm_interval: l.renorm_interval,
+        separation_ratio: l.separation_ratio,
+    });
     options
 }
 
@@ -490,6 +559,10 @@ mod tests {
         assert!(e.starts_with("integrator.rtol"), "{e}");
         let e = error(&spec(", \"classifier\": {\"nope\": 1}"));
         assert!(e.starts_with("classifier.nope"), "{e}");
+        let e = error(&spec(", \"lyapunov\": {\"duration\": -1}"));
+        assert!(e.starts_with("lyapunov.duration"), "{e}");
+        let e = error(&spec(", \"lyapunov\": {\"enable\": false}"));
+        assert!(e.contains("enable"), "{e}");
         let e = error(&spec(", \"follow\": \"up\""));
         assert!(e.starts_with("follow"), "{e}");
         let e = error(&spec("").replace("rigid-ka2400", "missing"));
@@ -505,6 +578,16 @@ mod tests {
         assert!(e.starts_with("inject_failures[0]"), "{e}");
         let e = error(&spec("").replace("\"t\"", "\"../x\""));
         assert!(e.starts_with("name"), "{e}");
+    }
+
+    #[test]
+    fn lyapunov_can_be_disabled() {
+        let on = Sweep::from_json(&spec(""), &models()).unwrap();
+        assert_eq!(on.options.lyapunov, ResponseOptions::default().lyapunov);
+        let off =
+            Sweep::from_json(&spec(", \"lyapunov\": {\"enabled\": false}"), &models()).unwrap();
+        assert_eq!(off.options.lyapunov, None);
+        assert_ne!(off.fingerprint, on.fingerprint);
     }
 
     #[test]
