@@ -173,6 +173,14 @@ fn finish(out: &OutArgs, path: &Path, rendered: &Rendered, mut summary: Value) -
     Ok(())
 }
 
+/// The file name of a path, for titles.
+fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
 /// `<stem><suffix>.png` in the current directory.
 fn default_beside(model: &Path, suffix: &str) -> PathBuf {
     let stem = model
@@ -227,12 +235,32 @@ fn map(args: &MapArgs) -> Result<()> {
         let n = counts.get(&k).and_then(Value::as_u64).unwrap_or(0);
         counts.insert(k, json!(n + 1));
     }
+    // Per α₀/s: the speed range of each class and the lowest divergent speed (Fig. 11).
+    let mut a0s: Vec<f64> = d.points.iter().map(|p| p.a0_ratio).collect();
+    a0s.sort_by(f64::total_cmp);
+    a0s.dedup();
+    let by_a0: Vec<Value> = a0s
+        .iter()
+        .map(|&a0| {
+            let mut ranges = serde_json::Map::new();
+            for p in d.points.iter().filter(|p| p.a0_ratio == a0) {
+                let k = p.class.clone().unwrap_or_else(|| "failed".into());
+                let r = ranges
+                    .entry(k)
+                    .or_insert_with(|| json!([p.velocity, p.velocity]));
+                r[0] = json!(r[0].as_f64().unwrap_or(p.velocity).min(p.velocity));
+                r[1] = json!(r[1].as_f64().unwrap_or(p.velocity).max(p.velocity));
+            }
+            json!({"a0_ratio": a0, "speed_ranges": ranges,
+                   "lowest_divergent": ranges.get("divergent").map(|r| r[0].clone())})
+        })
+        .collect();
     finish(
         &args.out,
         &path,
         &rendered,
         json!({"figure": "map", "title": d.title, "points": d.points.len(),
-               "counts": counts, "flutter_speed": d.flutter_speed}),
+               "counts": counts, "flutter_speed": d.flutter_speed, "by_a0": by_a0}),
     )
 }
 
@@ -303,7 +331,7 @@ fn vg_figure(args: &VgArgs) -> Result<()> {
         structural_damping: r.structural_damping,
         flutter: r.flutter.map(|f| (f.speed, f.frequency_hz)),
         divergence_speed: div.map(|d| d.speed),
-        title: format!("V-g and V-f: {}", args.model.display()),
+        title: format!("V-g and V-f: {}", file_name(&args.model)),
     };
     let rendered = freeplay_plot::vg(&d, &path).map_err(plot_error)?;
     finish(
@@ -367,7 +395,7 @@ fn lco_figure(args: &LcoArgs) -> Result<()> {
         linear_flutter_speed: linear.map(|f| f.speed),
         title: format!(
             "Describing-function LCO: {} (s = {}°)",
-            args.model.display(),
+            file_name(&args.model),
             freeplay.gap_deg
         ),
     };

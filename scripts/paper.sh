@@ -1,0 +1,260 @@
+#!/usr/bin/env bash
+# Regenerate the seed's figures (Kim & Lee 1996, Figs. 3–19) that the code can into
+# results/paper/ and write results/paper/REPORT.md with the numbers behind each statement.
+#
+#   scripts/paper.sh [--quick] [--out DIR] [--bin PATH]
+#
+# --quick: coarse grids (about 1/6 of the speeds, every third α₀/s) for CI smoke tests.
+# --report-only: rewrite REPORT.md from the json/ of an earlier run in DIR.
+# Needs: a release build of freeplay (built here if --bin is not given) and jq.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+OUT="$ROOT/results/paper"
+QUICK=0
+BIN=""
+REPORT_ONLY=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) QUICK=1 ;;
+    --out) OUT="$2"; shift ;;
+    --bin) BIN="$2"; shift ;;
+    --report-only) REPORT_ONLY=1 ;;
+    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
+    *) echo "paper.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+command -v jq >/dev/null || { echo "paper.sh: needs jq (apt-get install -y jq)" >&2; exit 2; }
+if [ -z "$BIN" ]; then
+  (cd "$ROOT" && cargo build --release -q -p freeplay-cli)
+  BIN="${CARGO_TARGET_DIR:-$ROOT/target}/release/freeplay"
+fi
+FP() { "$BIN" "$@"; }
+M="$ROOT/sweeps/models"
+mkdir -p "$OUT"/{specs,data,runs,json}
+START=$(date +%s)
+log() { echo "[paper $(($(date +%s) - START)) s] $*" >&2; }
+
+# --- sweep specs: model path made absolute; --quick thins the grids ---------------------
+spec() { # spec NAME -> path of the spec to run
+  local src="$ROOT/sweeps/$1.json" dst="$OUT/specs/$1.json"
+  local model
+  model="$(jq -r .model "$src")"
+  jq --arg m "$ROOT/sweeps/$model" --argjson q "$QUICK" '
+    .model = $m
+    | if $q == 1 then
+        (if .velocity.count then .velocity.count = ([((.velocity.count / 6) | floor), 5] | max) else . end)
+        | (if .a0_ratio.count then .a0_ratio.count = ([((.a0_ratio.count / 3) | floor), 3] | max) else . end)
+        | (if .a0_ratio.values and (.a0_ratio.values | length) > 3
+             then .a0_ratio.values = [.a0_ratio.values | to_entries[] | select(.key % 3 == 0) | .value]
+             else . end)
+      else . end' "$src" >"$dst"
+  echo "$dst"
+}
+sweep() { # sweep NAME
+  log "sweep $1"
+  rm -rf "$OUT/data/$1"
+  FP sweep "$(spec "$1")" --out "$OUT/data/$1" --quiet || log "sweep $1: some points failed (exit $?)"
+}
+
+if [ "$REPORT_ONLY" = 0 ]; then
+# --- Figs. 3–5: frequencies, flutter and divergence against K_α and thickness (tables) ---
+log "studies (Figs. 3-5)"
+NK=20; NT=7
+[ "$QUICK" = 1 ] && { NK=6; NT=4; }
+for kind in rigid flexible; do
+  FP study "$M/$kind-ka2400.json" --pitch-stiffness "200:4000:$NK" --json >"$OUT/json/fig03a-04-$kind.json"
+  FP study "$M/$kind-ka2400.json" --thickness "0.001:0.004:$NT" --json >"$OUT/json/fig03b-05-$kind.json"
+done
+
+# --- Fig. 4 style V-g/V-f diagrams and Figs. 6–7 describing-function LCO -----------------
+for m in rigid-ka2400 flexible-ka2400 rigid-ka800 flexible-ka800; do
+  log "vg, lco $m"
+  FP plot vg "$M/$m.json" -o "$OUT/fig04-vg-$m.png" --json >"$OUT/json/vg-$m.json"
+  fig=fig06; case $m in *800) fig=fig07 ;; esac
+  FP plot lco "$M/$m.json" -o "$OUT/$fig-lco-$m.png" --json >"$OUT/json/lco-$m.json"
+done
+
+# --- Fig. 8: free response, fictitious-mass (4 modes) against full order -----------------
+log "free response (Fig. 8)"
+FP simulate "$M/flexible-ka2400.json" --velocity 0 --a0-ratio 2 --duration 0.2 --transient 0.1 \
+  --output "$OUT/runs/fig08-reduced.parquet" --json >"$OUT/json/fig08-reduced.json"
+FP simulate "$M/flexible-ka2400.json" --velocity 0 --a0-ratio 2 --duration 0.2 --transient 0.1 \
+  --full-order --output "$OUT/runs/fig08-full.parquet" --json >"$OUT/json/fig08-full.json"
+for v in reduced full; do
+  FP plot run "$OUT/runs/fig08-$v.parquet" -o "$OUT/fig08-free-$v.png" --json >"$OUT/json/plot-fig08-$v.json"
+done
+
+# --- Figs. 9–11 maps, Figs. 12–13 bifurcation diagrams ------------------------------------
+for s in fig09a-map-rigid-ka2400 fig09b-map-flexible-ka2400 fig10a-map-rigid-ka800 fig10b-map-flexible-ka800 \
+         fig11a-divergence-rigid-ka2400 fig11a-divergence-flexible-ka2400 \
+         fig11b-divergence-rigid-ka800 fig11b-divergence-flexible-ka800; do
+  sweep "$s"
+  FP plot map "$OUT/data/$s" -o "$OUT/$s.png" --json >"$OUT/json/$s.json"
+done
+for s in fig12a-bifurcation-rigid-ka2400 fig12b-bifurcation-flexible-ka2400 \
+         fig13a-bifurcation-rigid-ka800 fig13b-bifurcation-flexible-ka800; do
+  sweep "$s"
+  FP plot bifurcation "$OUT/data/$s" -o "$OUT/$s.png" --json >"$OUT/json/$s.json"
+done
+
+# --- Figs. 14–19: time histories and phase planes -----------------------------------------
+runs=(
+  "fig14 rigid-ka2400 180 1"
+  "fig14b rigid-ka2400 180 2"
+  "fig15 flexible-ka2400 160 2"
+  "fig16 rigid-ka800 200 1"
+  "fig17 rigid-ka800 205 1"
+  "fig18 flexible-ka800 190 1"
+  "fig19 flexible-ka800 200 1"
+)
+for r in "${runs[@]}"; do
+  read -r fig m u a <<<"$r"
+  log "run $fig"
+  FP simulate "$M/$m.json" --velocity "$u" --a0-ratio "$a" --output "$OUT/runs/$fig.parquet" --json \
+    | jq 'del(.poincare)' >"$OUT/json/$fig-sim.json"
+  FP plot run "$OUT/runs/$fig.parquet" -o "$OUT/$fig-run-$m-$u.png" --json >"$OUT/json/$fig-plot.json"
+done
+ELAPSED=$(($(date +%s) - START))
+echo "$ELAPSED $QUICK" >"$OUT/json/elapsed"
+log "figures done in $ELAPSED s; writing REPORT.md"
+fi
+read -r ELAPSED QUICK <"$OUT/json/elapsed"
+
+# --- REPORT.md -----------------------------------------------------------------------------
+J="$OUT/json"
+num() { jq -r "$2 // \"—\" | if type == \"number\" then (. * 10 | round / 10 | tostring) else tostring end" "$J/$1"; }
+counts() { jq -r '.counts | to_entries | map("\(.key) \(.value)") | join(", ")' "$J/$1.json"; }
+band() { # band NAME CLASS: the speed range of CLASS over all α₀/s
+  jq -r --arg c "$2" '[.by_a0[].speed_ranges[$c] // empty | .[]] | if length > 0 then "\(min * 10 | round / 10)–\(max * 10 | round / 10) m/s" else "none" end' "$J/$1.json"
+}
+lowdiv() { jq -r '[.by_a0[] | "\(.a0_ratio * 100 | round / 100): \(.lowest_divergent // "—" | if type == "number" then (. * 10 | round / 10) else . end)"] | join(", ")' "$J/$1.json"; }
+sim() { jq -r '"\(.class // "none")\(if .period and .period > 1 then " (period \(.period))" else "" end), f = \((.frequency_hz // 0) * 10 | round / 10) Hz, max |α|/s = \((.pitch_amplitude_ratio // 0) * 100 | round / 100)\(if .largest_lyapunov then ", λ₁ = \(.largest_lyapunov * 10 | round / 10) 1/s" else "" end)"' "$J/$1-sim.json"; }
+study_rows() { # study_rows FILE: value, ω_α/ω_h, natural frequencies, U_F, f_F, U_D
+  jq -r 'def r: if type == "number" then (. * 10 | round / 10) else "—" end;
+    .points[] | "| \(.value) | \(.frequency_ratio * 1000 | round / 1000) | \(.natural_frequencies_hz | map(r | tostring) | join(", ")) | \(.flutter.speed | r) | \(.flutter.frequency_hz | r) | \(.divergence.speed | r) |"' "$J/$1"
+}
+MODE="full resolution (the grids of sweeps/*.json)"
+[ "$QUICK" = 1 ] && MODE="--quick (coarse grids: about 1/6 of the speeds, every third α₀/s; for smoke tests only)"
+
+cat >"$OUT/REPORT.md" <<EOF
+# Kim & Lee (1996) reproduced: figures and numbers
+
+Generated by \`scripts/paper.sh\` on $(date -u +%Y-%m-%d) in $MODE.
+Run time: **$ELAPSED s** on $(nproc) cores ($(uname -m)), building excluded.
+Figures are in this directory; the numbers below are read from \`json/\` (the \`--json\`
+output of each command) and the datasets in \`data/\`, \`runs/\`.
+
+Models: \`sweeps/models/{rigid,flexible}-ka{2400,800}.json\` — aluminium strip, c = 0.156 m,
+t = 2 mm, EA at 37.5 % chord, K_h = 5·10⁵ N/m, ζ = 0.005, s = 0.5°, DLM at **M = 0**
+(incompressible; the seed's sea-level DLM Mach number is not stated), 4 fictitious-mass
+modes, 4 Roger lags.
+
+## Figs. 3–5: natural frequencies, flutter and divergence against K_α and thickness
+
+Seed: flexibility matters for ω_α/ω_h > 1: it lowers the flutter speed and frequency and the
+divergence speed; thinner plates flutter at lower speed, and the flexible one lower still.
+Here: tables only (there is no study figure kind yet): \`json/fig03a-04-*.json\` (K_α from
+200 to 4000 N·m/rad) and \`json/fig03b-05-*.json\` (thickness 1–4 mm).
+
+K_α study, rigid (K_α N·m/rad; natural frequencies Hz; U_F, U_D m/s; f_F Hz):
+
+| K_α | ω_α/ω_h | natural frequencies | U_F | f_F | U_D |
+|---|---|---|---|---|---|
+$(study_rows fig03a-04-rigid.json)
+
+K_α study, flexible:
+
+| K_α | ω_α/ω_h | natural frequencies | U_F | f_F | U_D |
+|---|---|---|---|---|---|
+$(study_rows fig03a-04-flexible.json)
+
+Thickness study (t in m), rigid then flexible:
+
+| t | ω_α/ω_h | natural frequencies | U_F | f_F | U_D |
+|---|---|---|---|---|---|
+$(study_rows fig03b-05-rigid.json)
+$(study_rows fig03b-05-flexible.json)
+
+## Fig. 4 style V-g and V-f diagrams (\`fig04-vg-*.png\`)
+
+| model | V-g flutter speed (m/s) | flutter frequency (Hz) | divergence (m/s) |
+|---|---|---|---|
+$(for m in rigid-ka2400 flexible-ka2400 rigid-ka800 flexible-ka800; do echo "| $m | $(num vg-$m.json .flutter_speed) | $(num vg-$m.json .flutter_frequency_hz) | $(num vg-$m.json .divergence_speed) |"; done)
+
+Seed: flexibility lowers flutter for ω_α/ω_h > 1 (K_α = 2400). Here: rigid
+$(num vg-rigid-ka2400.json .flutter_speed) m/s against flexible $(num vg-flexible-ka2400.json .flutter_speed) m/s
+for K_α = 2400 (the p-k method with viscous damping gives 213.1 and 164.8 m/s).
+
+## Figs. 6–7: describing-function LCO speed and frequency against A/s (\`fig06-*\`, \`fig07-*\`)
+
+| model | minimum LCO speed (m/s) | at A/s | linear flutter (m/s) |
+|---|---|---|---|
+$(for m in rigid-ka2400 flexible-ka2400 rigid-ka800 flexible-ka800; do echo "| $m | $(num lco-$m.json .minimum.speed) | $(jq -r '.minimum.amplitude_ratio // "—" | if type=="number" then (.*100|round/100) else . end' "$J/lco-$m.json") | $(num lco-$m.json .linear_flutter_speed) |"; done)
+
+Seed: for K_α = 2400 the minimum is near A/s = 2.5; stable LCOs lie below the linear
+flutter boundary and approach it as A/s grows; flexibility lowers the LCO speed and
+frequency; for K_α = 800 the LCOs are unstable above the linear flutter boundary.
+
+## Fig. 8: free response, fictitious-mass against full order (\`fig08-free-*.png\`)
+
+Seed: leading-edge displacement of the 4-mode fictitious-mass model agrees with the full
+model. Here: α and h of both (flexible K_α = 2400, U = 0, α₀/s = 2): reduced
+$(jq -r '"max |α|/s = \(.pitch_amplitude_ratio * 1000 | round / 1000), f = \((.frequency_hz // 0) * 10 | round / 10) Hz"' "$J/fig08-reduced.json"),
+full order $(jq -r '"max |α|/s = \(.pitch_amplitude_ratio * 1000 | round / 1000), f = \((.frequency_hz // 0) * 10 | round / 10) Hz"' "$J/fig08-full.json").
+Difference from the seed: we plot α and h, not the leading-edge displacement w_le (it is in
+the run files).
+
+## Figs. 9–10: parameter maps (\`fig09*\`, \`fig10*\`)
+
+| map | classes (points) | LCO speeds | lowest divergent speed per α₀/s | linear flutter (m/s) |
+|---|---|---|---|---|
+$(for s in fig09a-map-rigid-ka2400 fig09b-map-flexible-ka2400 fig10a-map-rigid-ka800 fig10b-map-flexible-ka800; do echo "| $s | $(counts $s) | $(band $s lco) | $(lowdiv $s) | $(num $s.json .flutter_speed) |"; done)
+
+Periodic speeds: $(for s in fig10a-map-rigid-ka800 fig10b-map-flexible-ka800; do echo "$s $(band $s periodic);"; done)
+chaotic speeds: $(for s in fig10a-map-rigid-ka800 fig10b-map-flexible-ka800; do echo "$s $(band $s chaotic);"; done)
+
+Seed: K_α = 2400 has a broad LCO band below the divergent flutter speed, with damped
+motion (static equilibrium) for small α₀/s; K_α = 800 has periodic and chaotic islands.
+
+## Fig. 11: divergent flutter speed against α₀/s (\`fig11*\`)
+
+| sweep | lowest divergent speed per α₀/s (m/s) | linear flutter (m/s) |
+|---|---|---|
+$(for s in fig11a-divergence-rigid-ka2400 fig11a-divergence-flexible-ka2400 fig11b-divergence-rigid-ka800 fig11b-divergence-flexible-ka800; do echo "| $s | $(lowdiv $s) | $(num $s.json .flutter_speed) |"; done)
+
+Seed: K_α = 2400: the divergent flutter speed is close to the linear boundary (rigid),
+higher for small α₀/s (flexible); K_α = 800: above the linear boundary, decreasing with
+α₀/s; flexibility lowers it.
+
+## Figs. 12–13: bifurcation diagrams (\`fig12*\`, \`fig13*\`)
+
+$(for s in fig12a-bifurcation-rigid-ka2400 fig12b-bifurcation-flexible-ka2400 fig13a-bifurcation-rigid-ka800 fig13b-bifurcation-flexible-ka800; do echo "- $s: $(jq -r '"\(.points) points at α̇ = 0 over \(.speeds) speeds"' "$J/$s.json")"; done)
+
+Seed: K_α = 2400: LCOs after damped motion; K_α = 800: Hopf bifurcation, period doubling
+and a chaotic band between periodic bands.
+
+## Figs. 14–19: time histories, phase planes, spectra (\`fig14\`…\`fig19\`)
+
+| figure | case | seed | here |
+|---|---|---|---|
+| 14 | rigid K_α = 2400, 180 m/s, α₀/s = 1 | LCO | $(sim fig14) |
+| 14 (α₀/s = 2) | rigid K_α = 2400, 180 m/s, α₀/s = 2 | (LCO at α₀/s = 1) | $(sim fig14b) |
+| 15 | flexible K_α = 2400, 160 m/s, α₀/s = 2 | LCO | $(sim fig15) |
+| 16 | rigid K_α = 800, 200 m/s, α₀/s = 1 | periodic | $(sim fig16) |
+| 17 | rigid K_α = 800, 205 m/s, α₀/s = 1 | chaotic | $(sim fig17) |
+| 18 | flexible K_α = 800, 190 m/s, α₀/s = 1 | periodic | $(sim fig18) |
+| 19 | flexible K_α = 800, 200 m/s, α₀/s = 1 | chaotic | $(sim fig19) |
+
+## Where and why we differ
+
+- Mach: all runs at M = 0; the seed's DLM Mach number is not given. Compressibility at
+  150–250 m/s (M ≈ 0.45–0.75) would lower flutter speeds (\`"mach": "matched"\` is available).
+- Material constants: E = 71 GPa, ν = 0.33, ρ = 2700 kg/m³ (the seed's are garbled); the
+  flexible model's frequencies and hence its speeds depend on them.
+- The seed's figures are not in our copy of the text: comparisons are with its statements.
+- Classification is automatic (period, Poincaré section, largest Lyapunov exponent) on a
+  1 s window after a 1 s transient; the seed classified by eye and ignored transient chaos.
+EOF
+log "wrote $OUT/REPORT.md"
