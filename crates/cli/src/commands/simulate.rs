@@ -96,7 +96,10 @@ pub fn run(args: &Args) -> Result<()> {
             ("transient", args.transient.to_string()),
             ("full_order", args.full_order.to_string()),
             ("stop", stop.to_string()),
-            ("class", class.as_ref().map_or("null".into(), |c| c.to_string())),
+            (
+                "class",
+                class.as_ref().map_or("null".into(), |c| c.to_string()),
+            ),
             ("model", serde_json::to_string(&spec)?),
             ("freeplay_version", env!("CARGO_PKG_VERSION").to_string()),
         ]
