@@ -2,17 +2,22 @@
 CARGO ?= cargo
 BIN := target/release/freeplay
 
-.PHONY: all build run test bench fmt lint clean
+.PHONY: all build run test bench fmt lint paper clean
 
 all: build
 
 build:
 	$(CARGO) build --release -p freeplay-cli
 
-# The main job on the built-in default (the seed's flexible K_α = 2400 model's modes for
-# now; the sweep engine replaces it with sweeps/default.json).
+# The main job on the built-in default: the stability map of sweeps/default.json (the
+# seed's Fig. 10a, rigid K_α = 800) into results/default/ (about a minute on 2 cores).
 run: build
-	$(BIN) modes sweeps/models/flexible-ka2400.json
+	$(BIN) sweep sweeps/default.json --out results/default
+	@echo "dataset: results/default/map/*.parquet (read it with DuckDB, polars or pyarrow; see README)"
+
+# Regenerate the seed's figures into results/paper/ with results/paper/REPORT.md.
+paper: build
+	bash scripts/paper.sh --bin $(BIN)
 
 # Unit tests of every crate and the end-to-end tests that run the freeplay binary.
 test: build
