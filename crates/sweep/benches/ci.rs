@@ -8,7 +8,9 @@
 //!
 //! The machine has to be otherwise idle for the efficiency to mean anything: the bench
 //! prints the load average before each thread count and the process's CPU time per run
-//! (`cpu/wall` below the thread count means other processes took the cores).
+//! (`cpu/wall` below the thread count means other processes took the cores), and a
+//! control: the speedup the machine gives the same number of threads of pure arithmetic,
+//! with the engine's efficiency relative to it.
 
 use std::path::Path;
 use std::time::Instant;
@@ -78,11 +80,42 @@ fn main() {
     }
     let base = rates[0].1;
     for &(threads, rate) in &rates[1..] {
+        let efficiency = rate / (threads as f64 * base);
+        // What the machine gives right now: the speedup of `threads` threads of pure
+        // arithmetic over one (≈ threads on an idle machine).
+        let machine = spin_speedup(threads);
         println!(
-            "bench ci: parallel efficiency on {threads} threads: {:.1} %",
-            100.0 * rate / (threads as f64 * base)
+            "bench ci: parallel efficiency on {threads} threads: {:.1} % (the machine gives {threads} spinning threads a speedup of {machine:.2}, i.e. {:.1} % of ideal, so the engine's efficiency relative to what the machine allows is {:.1} %)",
+            100.0 * efficiency,
+            100.0 * machine / threads as f64,
+            100.0 * efficiency * threads as f64 / machine
         );
     }
+}
+
+/// Speedup of `threads` threads each doing the same fixed arithmetic work over one thread
+/// doing it, from wall times (1 s-scale runs).
+fn spin_speedup(threads: usize) -> f64 {
+    fn work() -> f64 {
+        let mut x = 0.0f64;
+        for i in 0..200_000_000u64 {
+            x = (x + i as f64).sqrt();
+        }
+        x
+    }
+    let one = {
+        let start = Instant::now();
+        std::hint::black_box(work());
+        start.elapsed().as_secs_f64()
+    };
+    let start = Instant::now();
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| std::hint::black_box(work()));
+        }
+    });
+    let many = start.elapsed().as_secs_f64();
+    threads as f64 * one / many
 }
 
 /// User + system CPU time of this process, s (Linux `/proc/self/stat`; `None` elsewhere).
