@@ -77,6 +77,9 @@ pub struct BifurcationData {
     pub metadata: BTreeMap<String, String>,
     /// The linear flutter speed, m/s, when known.
     pub flutter_speed: Option<f64>,
+    /// The swept airspeed range (from the spec), m/s: speeds without rows (divergent) show
+    /// as gaps.
+    pub velocity_range: Option<(f64, f64)>,
     /// Figure title.
     pub title: String,
 }
@@ -260,6 +263,19 @@ fn spec_title(metadata: &BTreeMap<String, String>, fallback: &str) -> String {
         .unwrap_or_else(|| fallback.to_string())
 }
 
+/// The swept airspeed range of the resolved spec (`start`/`stop` or `values`).
+fn spec_velocity_range(metadata: &BTreeMap<String, String>) -> Option<(f64, f64)> {
+    let spec: serde_json::Value = serde_json::from_str(metadata.get(SPEC_KEY)?).ok()?;
+    let v = spec.get("velocity")?;
+    let values: Vec<f64> = match v.get("values").and_then(|x| x.as_array()) {
+        Some(a) => a.iter().filter_map(|x| x.as_f64()).collect(),
+        None => vec![v.get("start")?.as_f64()?, v.get("stop")?.as_f64()?],
+    };
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (lo.is_finite() && hi.is_finite()).then_some((lo, hi))
+}
+
 fn recorded_flutter(metadata: &BTreeMap<String, String>) -> Option<f64> {
     metadata
         .get(FLUTTER_KEY)
@@ -309,6 +325,7 @@ pub fn read_bifurcation(dir: &Path) -> Result<BifurcationData, PlotError> {
         }
     }
     data.flutter_speed = recorded_flutter(&data.metadata);
+    data.velocity_range = spec_velocity_range(&data.metadata);
     data.title = spec_title(&data.metadata, &dir.display().to_string());
     Ok(data)
 }

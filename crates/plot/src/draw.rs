@@ -471,6 +471,9 @@ impl Figure for Bifurcation<'_> {
         let body = titled(root, &data.title)?;
         let mut xs: Vec<f64> = data.points.iter().map(|p| p.velocity).collect();
         xs.extend(data.flutter_speed);
+        if let Some((a, b)) = data.velocity_range {
+            xs.extend([a, b]);
+        }
         let x = range(xs, 0.03);
         let mut ys: Vec<f64> = data.points.iter().map(|p| p.alpha_ratio).collect();
         ys.extend([-1.0, 1.0]);

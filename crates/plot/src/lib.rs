@@ -153,3 +153,151 @@ pub fn vg(data: &VgData, path: &Path) -> Result<Rendered, PlotError> {
 pub fn lco(data: &LcoData, path: &Path) -> Result<Rendered, PlotError> {
     draw::render(&draw::Lco(data), path, STACKED_SIZE)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashSet;
+    use std::path::PathBuf;
+
+    fn out(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("freeplay-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir.join(name)
+    }
+
+    /// Decode the PNG independently of the renderer's summary.
+    fn colours(path: &Path, rendered: &Rendered) -> HashSet<[u8; 3]> {
+        let img = image::open(path).unwrap().to_rgb8();
+        assert_eq!(
+            (img.width(), img.height()),
+            (rendered.width, rendered.height)
+        );
+        let set: HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+        assert_eq!(set.len(), rendered.colours);
+        set
+    }
+
+    fn map_data() -> MapData {
+        let classes = ["damped", "lco", "periodic", "chaotic", "divergent"];
+        let mut points = Vec::new();
+        for (i, u) in (0..10).map(|i| (i, 100.0 + 15.0 * i as f64)) {
+            for a in 1..=5 {
+                points.push(MapPoint {
+                    velocity: u,
+                    a0_ratio: a as f64,
+                    class: (i != 9 || a != 5).then(|| classes[i / 2].to_string()),
+                    period: None,
+                    pitch_amplitude_ratio: None,
+                    frequency_hz: None,
+                });
+            }
+        }
+        MapData {
+            points,
+            flutter_speed: Some(213.8),
+            title: "test map".into(),
+            ..MapData::default()
+        }
+    }
+
+    #[test]
+    fn map_shows_every_class_colour_and_the_flutter_line() {
+        let path = out("map.png");
+        let r = map(&map_data(), &path).unwrap();
+        assert_eq!((r.width, r.height), MAP_SIZE);
+        let set = colours(&path, &r);
+        for c in [
+            [0, 114, 178],
+            [0, 158, 115],
+            [230, 159, 0],
+            [213, 94, 0],
+            [60, 60, 60],
+        ] {
+            assert!(set.contains(&c), "class colour {c:?} missing");
+        }
+        assert!(r.ink.unwrap() > 0.02);
+        let svg = out("map.svg");
+        let r = map(&map_data(), &svg).unwrap();
+        assert!(r.colours >= 5, "{r:?}");
+        assert!(std::fs::read_to_string(&svg)
+            .unwrap()
+            .contains("Airspeed U (m/s)"));
+    }
+
+    #[test]
+    fn every_other_kind_renders_with_several_colours() {
+        let bif = BifurcationData {
+            points: (0..200)
+                .map(|i| BifurcationPoint {
+                    velocity: 150.0 + (i / 10) as f64,
+                    a0_ratio: 1.0,
+                    branch: "none".into(),
+                    alpha_ratio: (i % 10) as f64 * 0.5 - 2.0,
+                })
+                .collect(),
+            flutter_speed: Some(166.8),
+            velocity_range: Some((150.0, 200.0)),
+            ..BifurcationData::default()
+        };
+        let t: Vec<f64> = (0..5000).map(|i| i as f64 * 4e-4).collect();
+        let w = std::f64::consts::TAU * 120.0;
+        let run_data = RunData {
+            alpha: t.iter().map(|t| 0.02 * (w * t).sin()).collect(),
+            alpha_dot: t.iter().map(|t| 0.02 * w * (w * t).cos()).collect(),
+            h: t.iter().map(|t| 1e-3 * (w * t + 1.0).sin()).collect(),
+            h_dot: t.iter().map(|t| 1e-3 * w * (w * t + 1.0).cos()).collect(),
+            t,
+            gap_rad: Some(0.5f64.to_radians()),
+            transient: 1.0,
+            ..RunData::default()
+        };
+        let vg_data = VgData {
+            curves: (1..=2)
+                .map(|m| VgCurve {
+                    mode: m,
+                    speed: (1..50).map(|i| i as f64 * 8.0).collect(),
+                    frequency_hz: (1..50).map(|i| 100.0 * m as f64 + i as f64).collect(),
+                    damping: (1..50)
+                        .map(|i| (i as f64 - 25.0) * 0.01 * m as f64)
+                        .collect(),
+                })
+                .collect(),
+            structural_damping: 0.01,
+            flutter: Some((208.0, 151.0)),
+            divergence_speed: Some(300.0),
+            title: "vg".into(),
+        };
+        let lco_data = LcoData {
+            points: [1.5, 2.0, 2.5, 3.0, 5.0, 10.0]
+                .iter()
+                .map(|&a| LcoPoint {
+                    amplitude_ratio: a,
+                    speed: Some(150.0 + 10.0 * (a - 2.5f64).powi(2)),
+                    frequency_hz: Some(120.0 + a),
+                    stable: Some(a >= 2.5),
+                })
+                .collect(),
+            minimum: Some((2.5, 150.0)),
+            linear_flutter_speed: Some(213.8),
+            title: "lco".into(),
+        };
+        let cases: Vec<(&str, Result<Rendered, PlotError>, PathBuf)> = vec![
+            ("bif", bifurcation(&bif, &out("bif.png")), out("bif.png")),
+            ("run", run(&run_data, &out("run.png")), out("run.png")),
+            ("vg", vg(&vg_data, &out("vg.png")), out("vg.png")),
+            ("lco", lco(&lco_data, &out("lco.png")), out("lco.png")),
+        ];
+        for (name, r, path) in cases {
+            let r = r.unwrap_or_else(|e| panic!("{name}: {e}"));
+            let set = colours(&path, &r);
+            assert!(set.len() >= 6, "{name}: {} colours", set.len());
+            let ink = r.ink.unwrap();
+            assert!((0.02..0.8).contains(&ink), "{name}: ink {ink}");
+        }
+        assert!(matches!(
+            map(&map_data(), Path::new("x.jpg")),
+            Err(PlotError::Format(_))
+        ));
+    }
+}
