@@ -137,7 +137,8 @@ fn range<I: IntoIterator<Item = f64>>(values: I, pad: f64) -> (f64, f64) {
 
 /// A tick label without trailing zeros.
 fn tick(v: f64) -> String {
-    if v == 0.0 {
+    // Rounding leaves e.g. -5.6e-17 for the zero tick.
+    if v.abs() < 1e-9 {
         return "0".into();
     }
     let a = v.abs();
@@ -151,6 +152,35 @@ fn tick(v: f64) -> String {
     } else {
         s.to_string()
     }
+}
+
+/// The samples `(t, y)` as drawn: when there are more than `bins` per time axis, the
+/// minimum and maximum of each time bin in turn (the envelope, without the moiré that a
+/// raster line through many cycles per pixel shows).
+fn envelope(t: &[f64], y: &[f64], (t0, t1): (f64, f64), bins: usize) -> Vec<(f64, f64)> {
+    if t.len() <= 2 * bins || t1 <= t0 {
+        return t.iter().copied().zip(y.iter().copied()).collect();
+    }
+    let width = (t1 - t0) / bins as f64;
+    let mut lo = vec![f64::INFINITY; bins];
+    let mut hi = vec![f64::NEG_INFINITY; bins];
+    for (&ti, &yi) in t.iter().zip(y) {
+        if !(ti.is_finite() && yi.is_finite()) {
+            continue;
+        }
+        let b = (((ti - t0) / width) as usize).min(bins - 1);
+        lo[b] = lo[b].min(yi);
+        hi[b] = hi[b].max(yi);
+    }
+    let mut out = Vec::with_capacity(2 * bins);
+    for b in 0..bins {
+        if lo[b].is_finite() {
+            let tb = t0 + (b as f64 + 0.5) * width;
+            out.push((tb, lo[b]));
+            out.push((tb, hi[b]));
+        }
+    }
+    out
 }
 
 /// Marker shapes.
@@ -564,10 +594,14 @@ impl Figure for Run<'_> {
             let yr = range(y.iter().copied(), 0.05);
             let mut ch = chart(panel, "", tr, yr)?;
             mesh(&mut ch, "Time t (s)", label)?;
-            ch.draw_series(LineSeries::new(
-                d.t.iter().copied().zip(y.iter().copied()),
-                color.stroke_width(1),
-            ))?;
+            let env = envelope(&d.t, y, tr, 900);
+            if env.len() < d.t.len() {
+                // Binned: fill between the bins' minima and maxima.
+                let mut band: Vec<(f64, f64)> = env.iter().step_by(2).copied().collect();
+                band.extend(env.iter().skip(1).step_by(2).rev().copied());
+                ch.draw_series(std::iter::once(Polygon::new(band, color.filled())))?;
+            }
+            ch.draw_series(LineSeries::new(env, color.stroke_width(1)))?;
             if t0 > tr.0 && t0 < tr.1 {
                 vline(&mut ch, t0, RGBColor(120, 120, 120).stroke_width(2))?;
             }
