@@ -61,9 +61,12 @@ pub fn run_json(args: &[&str]) -> serde_json::Value {
         .unwrap_or_else(|e| panic!("not one JSON object ({e}): {text}"))
 }
 
-/// Write `text` to a fresh temporary file named `name` and return its path.
+/// Write `text` to a fresh temporary file named `name` and return its path. Every call
+/// gets its own directory, so tests running in parallel never share a file.
 pub fn temp_file(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("freeplay-e2e-{}", std::process::id()));
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("freeplay-e2e-{}-{call}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
