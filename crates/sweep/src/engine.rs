@@ -328,13 +328,13 @@ struct Slot {
 }
 
 /// An existing chunk file: its counts when readable and of this sweep.
-enum Existing {
+pub(crate) enum Existing {
     Valid(Counts),
     Damaged(String),
 }
 
 /// Scan `DIR/<table>/` for chunk files; any of another sweep is an input error.
-fn scan(
+pub(crate) fn scan(
     dir: &Path,
     table: &str,
     sweep: &Sweep,
@@ -393,6 +393,32 @@ fn scan(
     Ok(found)
 }
 
+/// Write `DIR/_SUCCESS` (JSON: name, fingerprint, version, chunks, points) atomically.
+pub(crate) fn write_success(
+    out: &Path,
+    sweep: &Sweep,
+    points: usize,
+    chunks: usize,
+) -> Result<(), SweepError> {
+    let summary = serde_json::json!({
+        "name": sweep.spec.name,
+        "fingerprint": sweep.fingerprint,
+        "version": env!("CARGO_PKG_VERSION"),
+        "chunks": chunks,
+        "points": points,
+    });
+    write_atomic(&out.join("_SUCCESS"), &format!("{summary}\n"))
+}
+
+/// The tables of a sweep's dataset, the map table first.
+pub(crate) fn tables(sweep: &Sweep) -> &'static [&'static str] {
+    if sweep.spec.kind == Kind::Bifurcation {
+        &["map", "bifurcation"]
+    } else {
+        &["map"]
+    }
+}
+
 /// Run (or resume) `sweep` into `options.out`.
 ///
 /// Errors: [`SweepError::Input`] when the directory holds another sweep (nothing is
@@ -408,11 +434,7 @@ pub fn run(
     let threads = options.threads.max(1);
     let all = chunks(sweep);
     let bifurcation = sweep.spec.kind == Kind::Bifurcation;
-    let tables: &[&str] = if bifurcation {
-        &["map", "bifurcation"]
-    } else {
-        &["map"]
-    };
+    let tables = tables(sweep);
     let mut existing = Vec::new();
     for table in tables {
         existing.push(scan(out, table, sweep, all.len())?);
@@ -618,14 +640,7 @@ pub fn run(
         .iter()
         .all(|c| tables.iter().all(|t| part_path(out, t, c.index).exists()));
     if complete {
-        let summary = serde_json::json!({
-            "name": sweep.spec.name,
-            "fingerprint": sweep.fingerprint,
-            "version": env!("CARGO_PKG_VERSION"),
-            "chunks": all.len(),
-            "points": info.total_points,
-        });
-        write_atomic(&success, &format!("{summary}\n"))?;
+        write_success(out, sweep, info.total_points, all.len())?;
     }
     Ok(Summary {
         points_computed: info.points_to_compute,

@@ -11,6 +11,8 @@
 //!   velocity shared by all its points, a local rayon pool pulling tasks in order, each
 //!   point isolated (`catch_unwind`) so a failure becomes a `status = "failed"` row.
 //! - [`output`]: the dataset layout, the schema and the atomic chunk files.
+//! - [`status`]: what a dataset directory holds (chunks done, missing, damaged; counts;
+//!   failed points) and finalizing it with `_SUCCESS` (`--status`, `--finalize`).
 //!
 //! Rows depend on the spec only: the same for any thread count, shard count or resume
 //! history, except `elapsed_s`.
@@ -39,12 +41,14 @@ pub mod error;
 pub mod output;
 pub mod plan;
 pub mod spec;
+pub mod status;
 
 pub use engine::{run, Observer, RunOptions, Silent, StartInfo, Summary};
 pub use error::SweepError;
-pub use output::{class_name, BifurcationRow, Counts, MapRow, Status};
+pub use output::{class_name, BifurcationRow, Counts, FailedPoint, MapRow, Status};
 pub use plan::{Branch, Shard};
 pub use spec::{Follow, Kind, Sweep, SweepSpec};
+pub use status::{finalize, inspect, sweep_of_dataset, DatasetStatus};
 
 /// The program version written into every chunk file.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

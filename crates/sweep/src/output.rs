@@ -429,6 +429,53 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), SweepError> {
     sync_dir(dir).map_err(io)
 }
 
+/// A `status = "failed"` row of a map chunk file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FailedPoint {
+    /// Airspeed, m/s.
+    pub velocity: f64,
+    /// α₀/s.
+    pub a0_ratio: f64,
+    /// `none`, `up` or `down` for bifurcation sweeps.
+    pub branch: Option<String>,
+    /// Why it failed.
+    pub error: String,
+}
+
+/// The failed rows of the map chunk file at `path`, in row order (record reader; reads the
+/// columns `velocity`, `a0_ratio`, `branch`, `status` and `error` by name).
+pub fn read_failed(path: &Path) -> Result<Vec<FailedPoint>, SweepError> {
+    use parquet::record::Field;
+    let context = format!("reading {}", path.display());
+    let file = File::open(path).map_err(|e| SweepError::io(context.clone(), e))?;
+    let reader = SerializedFileReader::new(file).map_err(parquet_error(&context))?;
+    let mut failed = Vec::new();
+    for record in reader.get_row_iter(None).map_err(parquet_error(&context))? {
+        let record = record.map_err(parquet_error(&context))?;
+        let (mut velocity, mut a0_ratio) = (f64::NAN, f64::NAN);
+        let (mut branch, mut status, mut error) = (None, None, None);
+        for (name, value) in record.get_column_iter() {
+            match (name.as_str(), value) {
+                ("velocity", Field::Double(v)) => velocity = *v,
+                ("a0_ratio", Field::Double(v)) => a0_ratio = *v,
+                ("branch", Field::Str(s)) => branch = Some(s.clone()),
+                ("status", Field::Str(s)) => status = Some(s.clone()),
+                ("error", Field::Str(s)) => error = Some(s.clone()),
+                _ => {}
+            }
+        }
+        if status.as_deref() == Some(Status::Failed.as_str()) {
+            failed.push(FailedPoint {
+                velocity,
+                a0_ratio,
+                branch,
+                error: error.unwrap_or_default(),
+            });
+        }
+    }
+    Ok(failed)
+}
+
 /// The time-history table of one run (`freeplay simulate --output RUN.parquet`).
 pub const RUN_SCHEMA: &str = "message run {
   REQUIRED DOUBLE t;
@@ -517,6 +564,16 @@ mod tests {
         assert_eq!(period, vec![Field::Null, Field::Null, Field::Int(2)]);
         assert_eq!(part_number("part-00007.parquet"), Some(7));
         assert_eq!(part_number(".part-00007.parquet.1.tmp"), None);
+        let failed = read_failed(&path).unwrap();
+        assert_eq!(
+            failed,
+            vec![FailedPoint {
+                velocity: 101.0,
+                a0_ratio: 1.5,
+                branch: None,
+                error: "boom".into()
+            }]
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -1,0 +1,325 @@
+//! What a dataset directory holds — chunks done, missing and damaged, rows per class,
+//! failed points — and finalizing it (`_SUCCESS` only when every chunk is there).
+//!
+//! This is what `freeplay sweep --status DIR` prints the morning after a cluster run, and
+//! what the dependent job of a SLURM array (`--finalize`) checks. Sharded runs write their
+//! chunks independently; nothing but the chunk files themselves records progress, so the
+//! status is read from their footers (and, for failed points, their rows).
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use crate::engine::{scan, tables, write_success, Existing};
+use crate::error::SweepError;
+use crate::output::{keys, part_number, part_path, read_failed, read_footer, Counts, FailedPoint};
+use crate::plan::chunks;
+use crate::spec::Sweep;
+
+/// The state of a sweep's output directory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DatasetStatus {
+    /// Sweep name.
+    pub name: String,
+    /// Fingerprint of the resolved spec.
+    pub fingerprint: String,
+    /// Grid points of the whole sweep.
+    pub total_points: usize,
+    /// Chunks of the whole sweep.
+    pub total_chunks: usize,
+    /// Chunks whose files (every table) are valid files of this sweep.
+    pub done_chunks: Vec<usize>,
+    /// Points in those chunks.
+    pub done_points: usize,
+    /// Chunks with no file in some table.
+    pub missing_chunks: Vec<usize>,
+    /// Chunks with an unreadable file (and why): recomputed by `--resume`.
+    pub damaged_chunks: Vec<(usize, String)>,
+    /// Rows per class and failed rows over the done chunks.
+    pub counts: Counts,
+    /// The failed rows of the done chunks.
+    pub failed_points: Vec<FailedPoint>,
+    /// Temporary chunk files (`.part-*.tmp`): a write in progress, or left by a killed run.
+    pub temporary_files: usize,
+    /// Whether `DIR/_SUCCESS` exists.
+    pub success: bool,
+}
+
+impl DatasetStatus {
+    /// Every chunk is on disk and readable.
+    pub fn complete(&self) -> bool {
+        self.missing_chunks.is_empty() && self.damaged_chunks.is_empty()
+    }
+
+    /// Missing and damaged chunks, sorted.
+    pub fn incomplete_chunks(&self) -> Vec<usize> {
+        let mut all: BTreeSet<usize> = self.missing_chunks.iter().copied().collect();
+        all.extend(self.damaged_chunks.iter().map(|(c, _)| *c));
+        all.into_iter().collect()
+    }
+
+    /// The shards `K` of `K/shards` (array task ids of a `shards`-task SLURM array) that
+    /// own an incomplete chunk: the tasks to resubmit.
+    pub fn incomplete_shards(&self, shards: usize) -> Vec<usize> {
+        let shards = shards.max(1);
+        let set: BTreeSet<usize> = self
+            .incomplete_chunks()
+            .iter()
+            .map(|c| c % shards)
+            .collect();
+        set.into_iter().collect()
+    }
+
+    /// As JSON (the CLI's `--json`).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "name": self.name,
+            "fingerprint": self.fingerprint,
+            "total_points": self.total_points,
+            "done_points": self.done_points,
+            "total_chunks": self.total_chunks,
+            "done_chunks": self.done_chunks.len(),
+            "missing_chunks": self.missing_chunks,
+            "damaged_chunks": self.damaged_chunks.iter()
+                .map(|(c, why)| serde_json::json!({"chunk": c, "reason": why}))
+                .collect::<Vec<_>>(),
+            "counts": self.counts.to_json(),
+            "failed_points": self.failed_points.iter()
+                .map(|f| serde_json::json!({
+                    "velocity": f.velocity,
+                    "a0_ratio": f.a0_ratio,
+                    "branch": f.branch,
+                    "error": f.error,
+                }))
+                .collect::<Vec<_>>(),
+            "temporary_files": self.temporary_files,
+            "complete": self.complete(),
+            "success": self.success,
+        })
+    }
+}
+
+/// Inspect `out` as the dataset of `sweep`. Reads footers, and the rows of chunks that
+/// hold failed points; writes nothing.
+///
+/// Errors: [`SweepError::Input`] when `out` holds chunks of another sweep.
+pub fn inspect(out: &Path, sweep: &Sweep) -> Result<DatasetStatus, SweepError> {
+    let all = chunks(sweep);
+    let tables = tables(sweep);
+    let mut found = Vec::new();
+    for table in tables {
+        found.push(scan(out, table, sweep, all.len())?);
+    }
+    let mut status = DatasetStatus {
+        name: sweep.spec.name.clone(),
+        fingerprint: sweep.fingerprint.clone(),
+        total_points: all.iter().map(|c| c.points()).sum(),
+        total_chunks: all.len(),
+        done_chunks: Vec::new(),
+        done_points: 0,
+        missing_chunks: Vec::new(),
+        damaged_chunks: Vec::new(),
+        counts: Counts::default(),
+        failed_points: Vec::new(),
+        temporary_files: 0,
+        success: out.join("_SUCCESS").exists(),
+    };
+    for chunk in &all {
+        let mut damaged = None;
+        let mut missing = false;
+        for table in &found {
+            match table.get(&chunk.index) {
+                None => missing = true,
+                Some(Existing::Damaged(why)) => damaged = damaged.or(Some(why.clone())),
+                Some(Existing::Valid(_)) => {}
+            }
+        }
+        if let Some(why) = damaged {
+            status.damaged_chunks.push((chunk.index, why));
+        } else if missing {
+            status.missing_chunks.push(chunk.index);
+        } else {
+            let Some(Existing::Valid(counts)) = found[0].get(&chunk.index) else {
+                unreachable!("the map table's chunk was checked above");
+            };
+            status.done_chunks.push(chunk.index);
+            status.done_points += chunk.points();
+            status.counts.merge(counts);
+            if counts.failed > 0 {
+                let path = part_path(out, tables[0], chunk.index);
+                status.failed_points.extend(read_failed(&path)?);
+            }
+        }
+    }
+    for table in tables {
+        if let Ok(entries) = std::fs::read_dir(out.join(table)) {
+            status.temporary_files += entries
+                .flatten()
+                .filter(|e| {
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    name.starts_with(".part-") && name.ends_with(".tmp")
+                })
+                .count();
+        }
+    }
+    Ok(status)
+}
+
+/// Inspect `out` and write `DIR/_SUCCESS` when every chunk is there; when some are not,
+/// remove a stale `_SUCCESS` (a dataset is never marked complete while chunks are
+/// missing). The returned status tells which chunks are missing.
+pub fn finalize(out: &Path, sweep: &Sweep) -> Result<DatasetStatus, SweepError> {
+    let mut status = inspect(out, sweep)?;
+    let success = out.join("_SUCCESS");
+    if status.complete() {
+        write_success(out, sweep, status.total_points, status.total_chunks)?;
+        status.success = true;
+    } else if status.success {
+        std::fs::remove_file(&success)
+            .map_err(|e| SweepError::io(format!("removing {}", success.display()), e))?;
+        status.success = false;
+    }
+    Ok(status)
+}
+
+/// The sweep whose chunks are in `out`, from the resolved spec stored in the footer of its
+/// lowest-numbered readable map chunk (the spec's model is inline there, so no other file
+/// is needed).
+///
+/// Errors: [`SweepError::Input`] when `out` has no readable chunk, or when the stored spec
+/// no longer resolves to the stored fingerprint (written by another version).
+pub fn sweep_of_dataset(out: &Path) -> Result<Sweep, SweepError> {
+    let map = out.join("map");
+    let mut parts: Vec<usize> = match std::fs::read_dir(&map) {
+        Ok(entries) => entries
+            .flatten()
+            .filter_map(|e| part_number(&e.file_name().to_string_lossy()))
+            .collect(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+        Err(e) => return Err(SweepError::io(format!("reading {}", map.display()), e)),
+    };
+    parts.sort_unstable();
+    for n in parts {
+        let path = part_path(out, "map", n);
+        let Ok((kv, _)) = read_footer(&path) else {
+            continue;
+        };
+        let (Some(spec), Some(fingerprint)) = (kv.get(keys::SPEC), kv.get(keys::FINGERPRINT))
+        else {
+            continue;
+        };
+        let sweep = Sweep::from_json(spec, out).map_err(|e| {
+            SweepError::Input(format!(
+                "{}: the spec stored in {} does not resolve ({e})",
+                out.display(),
+                path.display()
+            ))
+        })?;
+        if &sweep.fingerprint != fingerprint {
+            return Err(SweepError::Input(format!(
+                "{}: the spec stored in {} resolves to fingerprint {} ≠ its {fingerprint} \
+                 (written by freeplay {}); pass the spec file",
+                out.display(),
+                path.display(),
+                sweep.fingerprint,
+                kv.get(keys::VERSION).map_or("?", String::as_str)
+            )));
+        }
+        return Ok(sweep);
+    }
+    Err(SweepError::Input(format!(
+        "{} holds no readable chunk file (map/part-*.parquet); pass the sweep spec to see what is missing",
+        out.display()
+    )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::{run, RunOptions, Silent};
+    use crate::plan::Shard;
+
+    fn sweep() -> Sweep {
+        let model = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../sweeps/models/rigid-ka2400.json"
+        );
+        let text = format!(
+            r#"{{"name": "status", "model": {model:?}, "velocity": {{"values": [100, 240, 250]}},
+               "a0_ratio": {{"values": [1, 2]}}, "duration": 0.2, "transient": 0.1,
+               "chunk_size": 2,
+               "inject_failures": [{{"velocity": 240, "a0_ratio": 2, "mode": "error"}}]}}"#
+        );
+        Sweep::from_json(&text, Path::new(".")).unwrap()
+    }
+
+    fn dir(name: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("freeplay-status-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        d
+    }
+
+    #[test]
+    fn the_status_follows_the_shards_and_finalize_waits_for_all() {
+        let sweep = sweep();
+        let out = dir("shards");
+        let empty = inspect(&out, &sweep).unwrap();
+        assert_eq!((empty.total_chunks, empty.total_points), (3, 6));
+        assert_eq!(empty.missing_chunks, vec![0, 1, 2]);
+        assert!(!empty.complete());
+        assert!(
+            sweep_of_dataset(&out).is_err(),
+            "no chunk: the spec is unknown"
+        );
+        // Shard 1/2 only: chunk 1 (velocity 240, with the injected failure).
+        let options = RunOptions {
+            out: out.clone(),
+            threads: 1,
+            resume: false,
+            shard: Shard::new(1, 2).unwrap(),
+        };
+        run(&sweep, &options, &Silent).unwrap();
+        let half = finalize(&out, &sweep).unwrap();
+        assert_eq!(half.done_chunks, vec![1]);
+        assert_eq!(half.missing_chunks, vec![0, 2]);
+        assert_eq!(half.incomplete_shards(2), vec![0]);
+        assert_eq!(half.done_points, 2);
+        assert_eq!(half.counts.failed, 1);
+        assert_eq!(half.failed_points.len(), 1);
+        assert_eq!(
+            (
+                half.failed_points[0].velocity,
+                half.failed_points[0].a0_ratio
+            ),
+            (240.0, 2.0)
+        );
+        assert!(!half.success && !out.join("_SUCCESS").exists());
+        // The spec read back from the footer is the same sweep.
+        assert_eq!(
+            sweep_of_dataset(&out).unwrap().fingerprint,
+            sweep.fingerprint
+        );
+        // A stale _SUCCESS is removed by finalize while chunks are missing.
+        std::fs::write(out.join("_SUCCESS"), "{}").unwrap();
+        assert!(!finalize(&out, &sweep).unwrap().success);
+        assert!(!out.join("_SUCCESS").exists());
+        // A damaged chunk is reported as such.
+        std::fs::write(part_path(&out, "map", 2), b"not parquet").unwrap();
+        let damaged = inspect(&out, &sweep).unwrap();
+        assert_eq!(damaged.missing_chunks, vec![0]);
+        assert_eq!(damaged.damaged_chunks.len(), 1);
+        assert_eq!(damaged.incomplete_chunks(), vec![0, 2]);
+        // The other shard, resumed: complete, and finalize writes _SUCCESS.
+        let options = RunOptions {
+            resume: true,
+            shard: Shard::new(0, 2).unwrap(),
+            ..options
+        };
+        run(&sweep, &options, &Silent).unwrap();
+        let done = finalize(&out, &sweep).unwrap();
+        assert!(done.complete() && done.success && out.join("_SUCCESS").exists());
+        assert_eq!(done.done_points, 6);
+        assert_eq!(done.counts.total(), 6);
+        assert_eq!(done.temporary_files, 0);
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+}
