@@ -13,6 +13,7 @@
 //! - [`output`]: the dataset layout, the schema and the atomic chunk files.
 //! - [`status`]: what a dataset directory holds (chunks done, missing, damaged; counts;
 //!   failed points) and finalizing it with `_SUCCESS` (`--status`, `--finalize`).
+//! - [`slurm`]: the job-array, finalize and submit scripts of `--emit-sbatch`.
 //!
 //! Rows depend on the spec only: the same for any thread count, shard count or resume
 //! history, except `elapsed_s`.
@@ -40,6 +41,7 @@ pub mod engine;
 pub mod error;
 pub mod output;
 pub mod plan;
+pub mod slurm;
 pub mod spec;
 pub mod status;
 
