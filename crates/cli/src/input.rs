@@ -17,6 +17,27 @@ impl fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
+/// Finish with a specific exit code after printing `message` (if any) as `error: ...`:
+/// e.g. `freeplay sweep` with failed points (100 + n) or an incomplete dataset (3).
+#[derive(Debug)]
+pub struct ExitWith {
+    /// The process exit code (not 0, 1 or 2, which have their own meaning).
+    pub code: u8,
+    /// What to print; `None` when the command has said everything already.
+    pub message: Option<String>,
+}
+
+impl fmt::Display for ExitWith {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.message {
+            Some(m) => f.write_str(m),
+            None => write!(f, "exit code {}", self.code),
+        }
+    }
+}
+
+impl std::error::Error for ExitWith {}
+
 /// Read and validate a model file; every error names the file and the field.
 pub fn read_model(path: &Path) -> Result<ModelSpec, InputError> {
     let text = std::fs::read_to_string(path)

@@ -1,7 +1,8 @@
 //! `freeplay`: nonlinear aeroelastic analysis of airfoils with freeplay.
 //!
 //! Exit codes: 0 success, 2 bad input (unreadable or invalid file, bad arguments),
-//! 1 any other failure.
+//! 1 any other failure; `freeplay sweep` adds 3 (dataset incomplete, `--finalize`) and
+//! 100 + n (n points failed).
 
 mod commands;
 mod input;
@@ -61,6 +62,12 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
+            if let Some(exit) = error.downcast_ref::<input::ExitWith>() {
+                if let Some(message) = &exit.message {
+                    eprintln!("error: {message}");
+                }
+                return ExitCode::from(exit.code);
+            }
             eprintln!("error: {error:#}");
             if error.downcast_ref::<input::InputError>().is_some() {
                 ExitCode::from(2)

@@ -2,6 +2,7 @@
 
 pub mod aero;
 pub mod classify;
+pub mod cluster;
 pub mod flutter;
 pub mod lco;
 pub mod model;

@@ -1,7 +1,9 @@
-//! `freeplay sweep SPEC.json [--out DIR] [--threads N] [--resume] [--shard K/N] [--quiet]`.
+//! `freeplay sweep SPEC.json [--out DIR] [--threads N] [--resume] [--shard K/N] [--quiet]`,
+//! and for clusters `--emit-sbatch`, `--finalize` and `--status DIR` (see [`super::cluster`]).
 //!
 //! Exit codes: 0 every point classified; 100 + n when n ≥ 1 points of this shard failed
-//! (255 for 155 or more); 2 bad spec or arguments (nothing written); 1 other failures.
+//! (255 for 155 or more); 3 `--finalize` found chunks missing; 2 bad spec or arguments
+//! (nothing written); 1 other failures.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -13,17 +15,18 @@ use anyhow::Result;
 use freeplay_sweep::{Counts, MapRow, Observer, RunOptions, Shard, StartInfo, Summary, Sweep};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::input::InputError;
+use crate::input::{ExitWith, InputError};
 
 /// Arguments of `freeplay sweep`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The sweep spec (JSON; see sweeps/*.json).
-    pub spec: PathBuf,
+    /// The sweep spec (JSON; see sweeps/*.json). Optional with --status and --finalize,
+    /// which then read it from the dataset's chunk files.
+    pub spec: Option<PathBuf>,
     /// Output directory (a Parquet dataset). Default: results/<name>/.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads. Default: the number of cores.
+    /// Worker threads. Default: SLURM_CPUS_PER_TASK when set, else the number of cores.
     #[arg(long)]
     pub threads: Option<usize>,
     /// Skip chunks already in the output directory.
@@ -39,6 +42,34 @@ pub struct Args {
     /// Check the spec and print the plan (points, chunks) without computing or writing.
     #[arg(long)]
     pub dry_run: bool,
+    /// Print what DIR holds (points and chunks done, rows per class, failed points,
+    /// missing chunks and the array tasks to resubmit) and exit; writes nothing.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "resume", "shard", "dry_run", "finalize", "emit_sbatch"])]
+    pub status: Option<PathBuf>,
+    /// Check that every chunk of the sweep is in --out: write DIR/_SUCCESS, or list the
+    /// missing chunks and exit with 3. Computes nothing.
+    #[arg(long, conflicts_with_all = ["resume", "shard", "dry_run", "emit_sbatch"])]
+    pub finalize: bool,
+    /// Write a SLURM job array for this sweep into DIR/slurm/ (sweep.sbatch,
+    /// finalize.sbatch, submit.sh, spec.json) and print how to submit it. Computes nothing.
+    #[arg(long, requires = "tasks", conflicts_with_all = ["resume", "shard", "dry_run"])]
+    pub emit_sbatch: bool,
+    /// Array tasks (shards) of --emit-sbatch; with --status/--finalize, the task count
+    /// whose tasks to name for resubmission (default: DIR/slurm/array.json's).
+    #[arg(long, value_name = "N")]
+    pub tasks: Option<usize>,
+    /// --emit-sbatch: CPUs (and worker threads) per array task.
+    #[arg(long, value_name = "C", default_value_t = 1)]
+    pub cpus_per_task: usize,
+    /// --emit-sbatch: time limit per array task (SLURM syntax, e.g. 02:00:00).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// --emit-sbatch: SLURM partition.
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// --status/--finalize: print the status as one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
     /// Seconds between progress lines when stderr is not a terminal.
     #[arg(long, default_value_t = 10.0, hide = true)]
     pub log_interval: f64,
@@ -53,13 +84,30 @@ pub fn exit_code(failed: u64) -> i32 {
     }
 }
 
-/// Run the sweep; exits with 100 + n when n points failed.
+/// Run the sweep (or `--status`, `--finalize`, `--emit-sbatch`); exits with 100 + n when
+/// n points failed.
 pub fn run(args: &Args) -> Result<()> {
-    let sweep = Sweep::load(&args.spec).map_err(|e| InputError(e.to_string()))?;
+    if let Some(dir) = &args.status {
+        return super::cluster::status(args, dir);
+    }
+    if args.finalize {
+        return super::cluster::finalize(args);
+    }
+    let Some(spec) = &args.spec else {
+        return Err(InputError(
+            "the sweep spec SPEC.json is required (except with --status DIR)".into(),
+        )
+        .into());
+    };
+    let sweep = Sweep::load(spec).map_err(|e| InputError(e.to_string()))?;
+    if args.emit_sbatch {
+        return super::cluster::emit_sbatch(args, &sweep);
+    }
     let threads = match args.threads {
         Some(0) => return Err(InputError("--threads must be ≥ 1".into()).into()),
         Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        None => slurm_cpus()?
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
     };
     let shard = match &args.shard {
         Some(s) => s.parse::<Shard>().map_err(InputError)?,
@@ -70,10 +118,7 @@ pub fn run(args: &Args) -> Result<()> {
     if !(args.log_interval.is_finite() && args.log_interval > 0.0) {
         return Err(InputError("--log-interval must be > 0".into()).into());
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("results").join(&sweep.spec.name));
+    let out = out_dir(args, &sweep);
     let options = RunOptions {
         out,
         threads,
@@ -110,16 +155,39 @@ pub fn run(args: &Args) -> Result<()> {
     progress.finish(&summary, threads);
     let code = exit_code(summary.failed());
     if code != 0 {
-        if !args.quiet {
-            eprintln!(
-                "error: {} point(s) failed (status = \"failed\" rows in {})",
-                summary.failed(),
-                summary.out.join("map").display()
-            );
+        return Err(ExitWith {
+            code: code as u8,
+            message: (!args.quiet).then(|| {
+                format!(
+                    "{} point(s) failed (status = \"failed\" rows in {})",
+                    summary.failed(),
+                    summary.out.join("map").display()
+                )
+            }),
         }
-        std::process::exit(code);
+        .into());
     }
     Ok(())
+}
+
+/// `--out`, or `results/<name>/`.
+pub fn out_dir(args: &Args, sweep: &Sweep) -> PathBuf {
+    args.out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&sweep.spec.name))
+}
+
+/// `SLURM_CPUS_PER_TASK`, when set (the CPUs SLURM gave this task).
+fn slurm_cpus() -> Result<Option<usize>, InputError> {
+    match std::env::var("SLURM_CPUS_PER_TASK") {
+        Err(_) => Ok(None),
+        Ok(v) => match v.trim().parse::<usize>() {
+            Ok(n) if n > 0 => Ok(Some(n)),
+            _ => Err(InputError(format!(
+                "SLURM_CPUS_PER_TASK={v:?} is not a positive integer"
+            ))),
+        },
+    }
 }
 
 /// A failing point's panic is recorded in its row: do not also print the default panic

@@ -1,0 +1,271 @@
+//! `freeplay sweep` on a cluster: `--emit-sbatch` (a SLURM job array for the sweep),
+//! `--finalize` (write `_SUCCESS` or name the missing chunks) and `--status DIR` (what the
+//! dataset holds, the morning after).
+
+use std::io::Write;
+use std::path::{Component, Path, PathBuf};
+
+use anyhow::{Context, Result};
+use freeplay_sweep::output::write_atomic;
+use freeplay_sweep::slurm::{recorded_tasks, ArrayOptions};
+use freeplay_sweep::{DatasetStatus, Sweep, SweepError};
+
+use super::sweep::{out_dir, Args};
+use crate::input::{ExitWith, InputError};
+
+/// Exit code of `--finalize` when chunks are missing or damaged.
+pub const INCOMPLETE: u8 = 3;
+
+/// Failed points listed in the text report (all of them are in `--json`).
+const FAILED_SHOWN: usize = 10;
+
+fn input(e: SweepError) -> anyhow::Error {
+    if e.is_input() {
+        InputError(e.to_string()).into()
+    } else {
+        e.into()
+    }
+}
+
+/// The sweep of `dir`: from SPEC when given, else from the dataset's own chunk files.
+fn sweep_for(args: &Args, dir: &Path) -> Result<Sweep> {
+    match &args.spec {
+        Some(spec) => Sweep::load(spec).map_err(input),
+        None => {
+            if !dir.is_dir() {
+                return Err(InputError(format!("{} is not a directory", dir.display())).into());
+            }
+            match freeplay_sweep::sweep_of_dataset(dir) {
+                Ok(sweep) => Ok(sweep),
+                // Before the first chunk: the spec frozen by --emit-sbatch.
+                Err(e) if dir.join("slurm/spec.json").is_file() => {
+                    Sweep::load(&dir.join("slurm/spec.json"))
+                        .map_err(|frozen| anyhow::anyhow!(InputError(format!("{e}; and {frozen}"))))
+                }
+                Err(e) => Err(input(e)),
+            }
+        }
+    }
+}
+
+/// `--status DIR`.
+pub fn status(args: &Args, dir: &Path) -> Result<()> {
+    let sweep = sweep_for(args, dir)?;
+    let status = freeplay_sweep::inspect(dir, &sweep).map_err(input)?;
+    report(args, dir, &status)
+}
+
+/// `--finalize`: exit 0 with `_SUCCESS` written, or 3 naming the missing chunks.
+pub fn finalize(args: &Args) -> Result<()> {
+    let sweep = match (&args.spec, &args.out) {
+        (None, None) => {
+            return Err(
+                InputError("--finalize needs the sweep spec or --out DIR (or both)".into()).into(),
+            )
+        }
+        (None, Some(dir)) => sweep_for(args, dir)?,
+        (Some(_), _) => sweep_for(args, Path::new("."))?,
+    };
+    let dir = out_dir(args, &sweep);
+    let status = freeplay_sweep::finalize(&dir, &sweep).map_err(input)?;
+    report(args, &dir, &status)?;
+    if status.complete() {
+        return Ok(());
+    }
+    let chunks = status.incomplete_chunks();
+    Err(ExitWith {
+        code: INCOMPLETE,
+        message: Some(format!(
+            "{} incomplete: {} of {} chunks missing or damaged; _SUCCESS not written",
+            dir.display(),
+            chunks.len(),
+            status.total_chunks
+        )),
+    }
+    .into())
+}
+
+/// The task count to name tasks by: `--tasks`, else `DIR/slurm/array.json`'s.
+fn tasks(args: &Args, dir: &Path) -> Option<usize> {
+    args.tasks
+        .filter(|n| *n > 0)
+        .or_else(|| recorded_tasks(dir))
+}
+
+/// Comma-separated numbers.
+fn list(items: &[usize]) -> String {
+    items
+        .iter()
+        .map(usize::to_string)
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn report(args: &Args, dir: &Path, s: &DatasetStatus) -> Result<()> {
+    let tasks = tasks(args, dir);
+    let script = dir.join("slurm").join("sweep.sbatch");
+    if args.json {
+        let mut v = s.to_json();
+        if let Some(n) = tasks {
+            v["tasks"] = n.into();
+            v["incomplete_tasks"] = s.incomplete_shards(n).into();
+        }
+        println!("{v}");
+        return Ok(());
+    }
+    let mut text = format!(
+        "sweep {} (fingerprint {}) in {}\n  points: {}/{} done ({:.0} %), chunks {}/{}\n  rows: {}\n",
+        s.name,
+        s.fingerprint,
+        dir.display(),
+        s.done_points,
+        s.total_points,
+        100.0 * s.done_points as f64 / s.total_points.max(1) as f64,
+        s.done_chunks.len(),
+        s.total_chunks,
+        s.counts
+    );
+    if !s.missing_chunks.is_empty() {
+        text += &format!("  missing chunks: {}\n", list(&s.missing_chunks));
+    }
+    for (c, why) in &s.damaged_chunks {
+        text += &format!("  damaged chunk {c}: {why} (recomputed by --resume)\n");
+    }
+    if !s.complete() {
+        match tasks {
+            Some(n) => {
+                let t = list(&s.incomplete_shards(n));
+                text += &format!(
+                    "  array tasks (of {n}) owning them: {t}\n  resubmit: sbatch --array={t} {}\n",
+                    script.display()
+                );
+            }
+            None => {
+                text += "  shard K/N owns chunk c when c mod N = K; rerun those with --resume\n"
+            }
+        }
+    }
+    if !s.failed_points.is_empty() {
+        text += &format!("  failed points: {}\n", s.failed_points.len());
+        for f in s.failed_points.iter().take(FAILED_SHOWN) {
+            let branch = f
+                .branch
+                .as_deref()
+                .map(|b| format!(", branch {b}"))
+                .unwrap_or_default();
+            text += &format!(
+                "    U = {} m/s, a0/s = {}{branch}: {}\n",
+                f.velocity, f.a0_ratio, f.error
+            );
+        }
+        if s.failed_points.len() > FAILED_SHOWN {
+            text += &format!("    ... (all of them: --json, or the status = \"failed\" rows)\n");
+        }
+    }
+    if s.temporary_files > 0 {
+        text += &format!(
+            "  temporary files: {} (a chunk being written, or left by a killed task; removed on resume)\n",
+            s.temporary_files
+        );
+    }
+    text += &format!(
+        "  state: {}; _SUCCESS {}\n",
+        if s.complete() {
+            "complete"
+        } else {
+            "incomplete"
+        },
+        if s.success { "present" } else { "absent" }
+    );
+    std::io::stdout().write_all(text.as_bytes())?;
+    Ok(())
+}
+
+/// `path` made absolute against the current directory, `.` components dropped.
+fn absolute(path: &Path) -> Result<PathBuf> {
+    let base = if path.is_absolute() {
+        PathBuf::new()
+    } else {
+        std::env::current_dir().context("reading the current directory")?
+    };
+    Ok(base
+        .join(path)
+        .components()
+        .filter(|c| *c != Component::CurDir)
+        .collect())
+}
+
+/// `--emit-sbatch`: validate everything, then write the scripts into `DIR/slurm/`.
+pub fn emit_sbatch(args: &Args, sweep: &Sweep) -> Result<()> {
+    let out = absolute(&out_dir(args, sweep))?;
+    let all = freeplay_sweep::plan::chunks(sweep);
+    let binary = std::env::current_exe()
+        .and_then(|p| p.canonicalize())
+        .context("locating the freeplay binary")?;
+    let options = ArrayOptions {
+        name: sweep.spec.name.clone(),
+        binary,
+        out: out.clone(),
+        tasks: args.tasks.unwrap_or(0),
+        cpus_per_task: args.cpus_per_task,
+        time: args.time.clone(),
+        partition: args.partition.clone(),
+        points: all.iter().map(|c| c.points()).sum(),
+        chunks: all.len(),
+    };
+    options.validate().map_err(input)?;
+    // A directory holding another sweep's chunks is refused before anything is written.
+    freeplay_sweep::inspect(&out, sweep).map_err(input)?;
+    let dir = options.slurm_dir();
+    let spec = serde_json::to_string_pretty(&sweep.spec)? + "\n";
+    // The frozen spec must be the same sweep (same fingerprint) as the one given.
+    let frozen = Sweep::from_json(&spec, &dir).map_err(input)?;
+    anyhow::ensure!(
+        frozen.fingerprint == sweep.fingerprint,
+        "the frozen spec resolves to fingerprint {} ≠ {}",
+        frozen.fingerprint,
+        sweep.fingerprint
+    );
+    let logs = dir.join("logs");
+    std::fs::create_dir_all(&logs).with_context(|| format!("creating {}", logs.display()))?;
+    let files = [
+        ("spec.json", spec, false),
+        ("sweep.sbatch", options.array_script(), true),
+        ("finalize.sbatch", options.finalize_script(), true),
+        ("submit.sh", options.submit_script(), true),
+        ("array.json", options.array_json(), false),
+    ];
+    for (name, text, executable) in &files {
+        let path = dir.join(name);
+        write_atomic(&path, text)?;
+        if *executable {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755))
+                .with_context(|| format!("making {} executable", path.display()))?;
+        }
+    }
+    let per_task = options.points as f64 / options.tasks as f64;
+    println!(
+        "wrote {}/{{sweep.sbatch,finalize.sbatch,submit.sh,spec.json}}: {} array tasks × {} CPU{} for {} points in {} chunks (about {:.0} points per task)",
+        dir.display(),
+        options.tasks,
+        options.cpus_per_task,
+        if options.cpus_per_task == 1 { "" } else { "s" },
+        options.points,
+        options.chunks,
+        per_task
+    );
+    println!("submit: bash {}", dir.join("submit.sh").display());
+    println!(
+        "status: {} sweep --status {}",
+        options.binary.display(),
+        out.display()
+    );
+    if per_task < 2.0 * options.cpus_per_task as f64 {
+        eprintln!(
+            "warning: about {per_task:.1} points per task for {} CPUs each: a task should hold many points per CPU (fewer --tasks, or a larger chunk_size)",
+            options.cpus_per_task
+        );
+    }
+    Ok(())
+}
