@@ -159,7 +159,7 @@ fn report(args: &Args, dir: &Path, s: &DatasetStatus) -> Result<()> {
             );
         }
         if s.failed_points.len() > FAILED_SHOWN {
-            text += &format!("    ... (all of them: --json, or the status = \"failed\" rows)\n");
+            text += "    ... (all of them: --json, or the status = \"failed\" rows)\n";
         }
     }
     if s.temporary_files > 0 {
