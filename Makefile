@@ -2,7 +2,7 @@
 CARGO ?= cargo
 BIN := target/release/freeplay
 
-.PHONY: all build run test bench fmt lint paper clean
+.PHONY: all build run test test-slurm bench fmt lint paper clean
 
 all: build
 
@@ -22,6 +22,12 @@ paper: build
 # Unit tests of every crate and the end-to-end tests that run the freeplay binary.
 test: build
 	$(CARGO) test --workspace --release
+
+# The SLURM end-to-end test (tests/tests/slurm.rs): a real single-node SLURM cluster is
+# started for it by scripts/slurm-local.sh (installing Debian's slurm-wlm and munge when
+# missing, which needs root) and its daemons are stopped afterwards, also on failure.
+test-slurm: build
+	bash scripts/slurm-local.sh run -- $(CARGO) test --release -p freeplay-e2e --test slurm -- --ignored
 
 bench:
 	$(CARGO) bench --workspace

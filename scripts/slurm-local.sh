@@ -113,17 +113,18 @@ stop() {
 run() {
   [ "${1:-}" = "--" ] && shift
   [ $# -gt 0 ] || die "usage: slurm-local.sh run -- COMMAND..."
-  local dir
-  dir=$(mktemp -d /tmp/slurm-local.XXXXXX)
-  # Stop the daemons whatever happens from here on (failure, interrupt).
-  trap 'stop "$dir"' EXIT
-  start "$dir" >/dev/null
-  export SLURM_CONF="$dir/slurm.conf"
+  RUN_DIR=$(mktemp -d /tmp/slurm-local.XXXXXX)
+  # Stop the daemons whatever happens from here on (failure, interrupt); RUN_DIR is global
+  # because the trap runs after this function has returned.
+  trap 'stop "$RUN_DIR"' EXIT
+  trap 'exit 130' INT TERM
+  start "$RUN_DIR" >/dev/null
+  export SLURM_CONF="$RUN_DIR/slurm.conf"
   local code=0
   "$@" || code=$?
   if [ "$code" != 0 ]; then
     echo "slurm-local: command failed ($code); SLURM logs:" >&2
-    tail -n 30 "$dir/log/"*.log >&2 || true
+    tail -n 15 "$RUN_DIR/log/"*.log >&2 || true
   fi
   return "$code"
 }

@@ -9,13 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{binary, root, run, temp_file};
+use common::{binary, parts, root, rows, rows_by_file, run, temp_file, Row};
 use parquet::basic::{Compression, ConvertedType, Repetition, Type as Physical};
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
-
-/// One row as (column, value) pairs.
-type Row = Vec<(String, Field)>;
 
 /// A fresh, empty directory for one test's output.
 fn out_dir(name: &str) -> PathBuf {
@@ -50,53 +47,6 @@ fn stderr(out: &Output) -> String {
 
 fn assert_ok(out: &Output) {
     assert_eq!(out.status.code(), Some(0), "stderr: {}", stderr(out));
-}
-
-/// The `part-*.parquet` file names of `dir/table`, sorted.
-fn parts(dir: &Path, table: &str) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir.join(table))
-        .map(|d| {
-            d.map(|e| e.unwrap().file_name().into_string().unwrap())
-                .filter(|n| n.starts_with("part-") && n.ends_with(".parquet"))
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    names
-}
-
-/// Rows of every part file of `dir/table` in file order, without `elapsed_s`.
-fn rows(dir: &Path, table: &str) -> Vec<Row> {
-    let mut all = Vec::new();
-    for name in parts(dir, table) {
-        let reader =
-            SerializedFileReader::new(File::open(dir.join(table).join(name)).unwrap()).unwrap();
-        for record in reader.get_row_iter(None).unwrap() {
-            all.push(
-                record
-                    .unwrap()
-                    .get_column_iter()
-                    .filter(|(k, _)| k.as_str() != "elapsed_s")
-                    .map(|(k, v)| (k.clone(), v.clone()))
-                    .collect(),
-            );
-        }
-    }
-    all
-}
-
-/// Rows per part file (to compare datasets file by file).
-fn rows_by_file(dir: &Path, table: &str) -> Vec<(String, usize)> {
-    parts(dir, table)
-        .into_iter()
-        .map(|name| {
-            let reader =
-                SerializedFileReader::new(File::open(dir.join(table).join(&name)).unwrap())
-                    .unwrap();
-            let n = reader.metadata().file_metadata().num_rows() as usize;
-            (name, n)
-        })
-        .collect()
 }
 
 fn get<'a>(row: &'a Row, column: &str) -> &'a Field {

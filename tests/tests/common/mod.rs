@@ -2,9 +2,13 @@
 
 #![allow(dead_code)]
 
+use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
+
+use parquet::file::reader::{FileReader, SerializedFileReader};
+use parquet::record::Field;
 
 /// The workspace root.
 pub fn root() -> PathBuf {
@@ -71,4 +75,56 @@ pub fn temp_file(name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
+}
+
+// --- sweep datasets (read with the parquet crate's record reader, not the engine's writer)
+
+/// One row as (column, value) pairs.
+pub type Row = Vec<(String, Field)>;
+
+/// The `part-*.parquet` file names of `dir/table`, sorted.
+pub fn parts(dir: &Path, table: &str) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir.join(table))
+        .map(|d| {
+            d.map(|e| e.unwrap().file_name().into_string().unwrap())
+                .filter(|n| n.starts_with("part-") && n.ends_with(".parquet"))
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+/// Rows of every part file of `dir/table` in file order, without `elapsed_s`.
+pub fn rows(dir: &Path, table: &str) -> Vec<Row> {
+    let mut all = Vec::new();
+    for name in parts(dir, table) {
+        let reader =
+            SerializedFileReader::new(File::open(dir.join(table).join(name)).unwrap()).unwrap();
+        for record in reader.get_row_iter(None).unwrap() {
+            all.push(
+                record
+                    .unwrap()
+                    .get_column_iter()
+                    .filter(|(k, _)| k.as_str() != "elapsed_s")
+                    .map(|(k, v)| (k.clone(), v.clone()))
+                    .collect(),
+            );
+        }
+    }
+    all
+}
+
+/// Rows per part file (to compare datasets file by file).
+pub fn rows_by_file(dir: &Path, table: &str) -> Vec<(String, usize)> {
+    parts(dir, table)
+        .into_iter()
+        .map(|name| {
+            let reader =
+                SerializedFileReader::new(File::open(dir.join(table).join(&name)).unwrap())
+                    .unwrap();
+            let n = reader.metadata().file_metadata().num_rows() as usize;
+            (name, n)
+        })
+        .collect()
 }
