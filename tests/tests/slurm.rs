@@ -208,8 +208,7 @@ fn a_slurm_array_equals_the_single_run_even_after_a_cancelled_task() {
     let resumed = log(&dir, "task-0.out");
     let last_start = resumed
         .lines()
-        .filter(|l| l.contains("shard 0/4 has 3 chunks"))
-        .last()
+        .rfind(|l| l.contains("shard 0/4 has 3 chunks"))
         .unwrap();
     assert!(
         last_start.contains(&format!("{} on disk", 3 - missing.len())),
