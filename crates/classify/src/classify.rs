@@ -8,6 +8,17 @@ use crate::poincare::{detect_period, min_max, PeriodEstimate, Section};
 use crate::spectrum::{spectral_features, SpectralFeatures, Spectrum, SpectrumOptions};
 use crate::zero_one::{zero_one_test_noisy, ZeroOneOptions};
 
+/// Margin c of the Lyapunov exponent over its threshold θ (`lyapunov_per_cycle`) above
+/// which the exponent decides "chaotic" on its own: λ / f > c·θ.
+///
+/// c = 2: the 1-s Benettin estimate the airfoil responses use scatters by ~10 % (halving
+/// its renormalisation interval or separation changes it by < 15 %), so ℓ = 2θ is many
+/// spreads above θ; with the airfoil's θ = 0.1 the decisive level 0.2 per cycle is 4× the
+/// finite-time bias of a known limit cycle (0.045 per cycle) and below the seed's chaos
+/// (≈ 0.5 per cycle). The same margin is not needed below θ: a λ ≤ θ could never be
+/// outvoted (its weight 2 equals the other two tests together and a tie reads regular).
+pub const LYAPUNOV_DECISIVE_FACTOR: f64 = 2.0;
+
 /// The five response classes (serialised in lowercase: `"damped"`, `"lco"`, ...).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -59,8 +70,10 @@ pub struct ClassifyOptions {
     pub broadband_chaos: f64,
     /// 0–1 test K at or above which the test votes "chaotic".
     pub zero_one_chaos: f64,
-    /// Largest Lyapunov exponent per cycle of the dominant frequency (λ / f) above which
-    /// it votes "chaotic" (below: regular).
+    /// Threshold θ on the largest Lyapunov exponent per cycle of the dominant frequency
+    /// (λ / f): at or below θ the exponent decides "regular", above
+    /// [`LYAPUNOV_DECISIVE_FACTOR`]·θ it decides "chaotic", in between it votes "chaotic"
+    /// (see [`classify()`]). Set θ above the finite-time bias of a zero exponent.
     pub lyapunov_per_cycle: f64,
     /// Spectrum settings.
     pub spectrum: SpectrumOptions,
@@ -305,10 +318,23 @@ fn mean_of(v: &[f64]) -> f64 {
 ///
 /// Decision order: caller's divergent stop → at rest (amplitude vs transient amplitude and
 /// noise floor) → envelope growth (divergent) or decay (damped) → period from the section
-/// (LCO if period 1 and symmetric, else periodic) → aperiodic: weighted vote of the
-/// spectrum's broadband fraction (weight 1), the 0–1 test (1) and the Lyapunov exponent
-/// (2, if supplied): chaotic if the chaos votes outweigh the regular ones, otherwise
-/// quasi-periodic (class periodic, `period: None`).
+/// (LCO if period 1 and symmetric, else periodic) → aperiodic: chaotic or quasi-periodic
+/// (class periodic, `period: None`), decided as follows.
+///
+/// A supplied largest Lyapunov exponent λ is taken per cycle of the dominant frequency f,
+/// ℓ = λ / f, and compared with θ = `lyapunov_per_cycle` and c = [`LYAPUNOV_DECISIVE_FACTOR`]:
+///
+/// - ℓ > c·θ: chaotic, decided by λ alone. A clearly positive largest exponent is the
+///   defining property of chaos; the spectrum and the 0–1 test are weaker on short records
+///   (a few hundred cycles), where a chaotic response can still look line-dominated.
+/// - ℓ ≤ θ: quasi-periodic, decided by λ alone: within the finite-time bias of a zero
+///   exponent (a torus or limit cycle has a neutral direction, λ = 0).
+/// - θ < ℓ ≤ c·θ, or no λ: weighted vote of the spectrum's broadband fraction (weight 1),
+///   the 0–1 test (1) and λ (2, for chaos, if supplied): chaotic if the chaos votes
+///   outweigh the regular ones, otherwise (a tie included) quasi-periodic.
+///
+/// `reason` starts with the class and names the deciding test ("decided by the Lyapunov
+/// exponent" or "by vote a:b"), then lists every test's evidence.
 ///
 /// ```
 /// use freeplay_classify::{classify, ClassifyOptions, ResponseClass, ResponseInput};
@@ -587,19 +613,30 @@ fn aperiodic(
             opts.zero_one_chaos
         ));
     }
+    // Lyapunov exponent: decisive on its own outside (θ, c·θ]; its weight-2 vote decides
+    // the class only inside that band (and always enters the agreement in `confidence`).
+    let mut decisive = None;
     if let Some(l) = out.largest_lyapunov {
         let f = out.frequency_hz;
         let per_cycle = if f > 0.0 { l / f } else { l };
-        let c = per_cycle > opts.lyapunov_per_cycle;
-        if c {
+        let theta = opts.lyapunov_per_cycle;
+        let strong = LYAPUNOV_DECISIVE_FACTOR * theta;
+        if per_cycle > theta {
             chaos += 2.0;
         } else {
             regular += 2.0;
         }
+        let relation = if per_cycle > strong {
+            decisive = Some((true, 1.0 - strong / per_cycle));
+            format!("> {LYAPUNOV_DECISIVE_FACTOR} x {theta}")
+        } else if per_cycle > theta {
+            format!("in ({theta}, {LYAPUNOV_DECISIVE_FACTOR} x {theta}]")
+        } else {
+            decisive = Some((false, (1.0 - per_cycle / theta).min(1.0)));
+            format!("<= {theta}")
+        };
         evidence.push(format!(
-            "lambda {l:.3e} ({per_cycle:.3} per cycle) {} {}",
-            if c { ">" } else { "<=" },
-            opts.lyapunov_per_cycle
+            "lambda {l:.3e} ({per_cycle:.3} per cycle) {relation}"
         ));
     }
     if !spec.incommensurate.is_empty() {
@@ -619,15 +656,36 @@ fn aperiodic(
         opts.max_period,
         100.0 * pe.match_fraction
     );
-    if chaos > regular {
+    let evidence = evidence.join("; ");
+    let (chaotic, decided_by, confidence) = match decisive {
+        // Confidence: the larger of the exponent's margin past its decisive bound and the
+        // agreement of all the tests (weighted).
+        Some((c, margin)) => {
+            let agree = if c { chaos } else { regular } / total;
+            (
+                c,
+                "decided by the Lyapunov exponent".to_string(),
+                margin.max(agree),
+            )
+        }
+        None => {
+            let c = chaos > regular;
+            let share = if c { chaos } else { regular } / total;
+            (
+                c,
+                format!("by vote {chaos}:{regular} (chaos:regular)"),
+                share,
+            )
+        }
+    };
+    out.confidence = confidence;
+    if chaotic {
         out.class = ResponseClass::Chaotic;
-        out.confidence = chaos / total;
-        out.reason = format!("chaotic: {head}; {}", evidence.join("; "));
+        out.reason = format!("chaotic, {decided_by}: {head}; {evidence}");
     } else {
         out.class = ResponseClass::Periodic;
         out.quasi_periodic = true;
-        out.confidence = regular / total;
-        out.reason = format!("quasi-periodic: {head}; {}", evidence.join("; "));
+        out.reason = format!("quasi-periodic, {decided_by}: {head}; {evidence}");
     }
     out
 }

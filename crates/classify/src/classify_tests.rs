@@ -479,7 +479,7 @@ fn transient_window() {
 
 #[test]
 fn zero_exponent_supports_quasi_periodicity() {
-    // A supplied exponent of 0 (as Benettin gives on a torus) adds a weight-2 regular vote.
+    // A supplied exponent of 0 (as Benettin gives on a torus) decides regular.
     let (t, y) = two_tone(1.0);
     let c = classify(
         &ResponseInput::new(&t, &y).unwrap().with_lyapunov(0.0),
@@ -491,4 +491,136 @@ fn zero_exponent_supports_quasi_periodicity() {
         (Periodic, None, true)
     );
     assert!(c.reason.contains("lambda"));
+    assert!(
+        c.reason
+            .starts_with("quasi-periodic, decided by the Lyapunov exponent"),
+        "{}",
+        c.reason
+    );
+    assert!(c.confidence > 0.99, "{c:?}");
+}
+
+/// Classify `(t, y)` with an exponent given per cycle of the signal's dominant frequency.
+fn with_exponent_per_cycle(
+    t: &[f64],
+    y: &[f64],
+    per_cycle: f64,
+    opts: &ClassifyOptions,
+) -> Classification {
+    let f = run(t, y, opts).frequency_hz;
+    assert!(f > 0.0);
+    classify(
+        &ResponseInput::new(t, y)
+            .unwrap()
+            .with_lyapunov(per_cycle * f),
+        opts,
+    )
+    .unwrap()
+}
+
+/// The airfoil responses' threshold θ = 0.1 per cycle (freeplay-core's `ResponseOptions`).
+fn airfoil_threshold() -> ClassifyOptions {
+    ClassifyOptions {
+        lyapunov_per_cycle: 0.1,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn clearly_positive_exponent_breaks_the_tie() {
+    // The two-tone signal's spectrum (broadband ≈ 0) and 0–1 test (K < 0.2) both vote
+    // regular: with a weight-2 chaos vote from λ the old vote was a 2:2 tie, read
+    // quasi-periodic. A λ of 0.49 per cycle (the rigid K_α = 800 section at 205 m/s)
+    // is > 2θ and decides chaos on its own.
+    let (t, y) = two_tone(1.0);
+    let opts = airfoil_threshold();
+    let c = with_exponent_per_cycle(&t, &y, 0.49, &opts);
+    eprintln!("two-tone + 0.49/cycle: {c:?}");
+    assert_eq!(
+        (c.class, c.period, c.quasi_periodic),
+        (Chaotic, None, false)
+    );
+    assert!(
+        c.reason
+            .starts_with("chaotic, decided by the Lyapunov exponent"),
+        "{}",
+        c.reason
+    );
+    assert!(c.reason.contains("broadband") && c.reason.contains("0-1 K"));
+    // Confidence: λ's margin past 2θ, 1 − 0.2/0.49 ≈ 0.59 (the tests agree only 2:2).
+    assert!((c.confidence - (1.0 - 0.2 / 0.49)).abs() < 1e-9, "{c:?}");
+    // Just above the decisive bound it still decides; the same holds with the
+    // classifier's own default threshold (0.01, bound 0.02).
+    let c = with_exponent_per_cycle(&t, &y, 0.21, &opts);
+    assert_eq!(c.class, Chaotic, "{}", c.reason);
+    let c = with_exponent_per_cycle(&t, &y, 0.05, &ClassifyOptions::default());
+    assert_eq!(c.class, Chaotic, "{}", c.reason);
+}
+
+#[test]
+fn ambiguous_exponent_falls_back_to_the_vote() {
+    // θ < λ/f ≤ 2θ: λ only votes (weight 2). Against two regular votes that is a tie,
+    // which reads quasi-periodic; with one of them voting chaos (Lorenz, both) chaotic.
+    let opts = airfoil_threshold();
+    let (t, y) = two_tone(1.0);
+    for per_cycle in [0.11, 0.15, 0.19] {
+        let c = with_exponent_per_cycle(&t, &y, per_cycle, &opts);
+        assert_eq!(
+            (c.class, c.quasi_periodic),
+            (Periodic, true),
+            "{per_cycle}: {}",
+            c.reason
+        );
+        assert!(
+            c.reason.starts_with("quasi-periodic, by vote 2:2"),
+            "{}",
+            c.reason
+        );
+    }
+    let (t, y) = lorenz(1.0);
+    let c = with_exponent_per_cycle(&t, &y, 0.15, &opts);
+    assert_eq!(c.class, Chaotic, "{}", c.reason);
+    assert!(c.reason.starts_with("chaotic, by vote 4:0"), "{}", c.reason);
+}
+
+#[test]
+fn exponent_at_or_below_the_threshold_decides_regular() {
+    // A two-tone signal with the finite-time bias of a zero exponent (a known limit cycle
+    // of the airfoil reads 0.045 per cycle over 1 s) stays quasi-periodic.
+    let opts = airfoil_threshold();
+    let (t, y) = two_tone(1.0);
+    for per_cycle in [-0.05, 0.0, 0.045, 0.09] {
+        let c = with_exponent_per_cycle(&t, &y, per_cycle, &opts);
+        assert_eq!(
+            (c.class, c.period, c.quasi_periodic),
+            (Periodic, None, true),
+            "{per_cycle}: {}",
+            c.reason
+        );
+        assert!(c.reason.contains("decided by the Lyapunov exponent"));
+    }
+    // Even where the spectrum and the 0–1 test both read chaos (Lorenz's x): the exponent
+    // is the defining test (the weighted vote, 2:2, read the same).
+    let (t, y) = lorenz(1.0);
+    let c = with_exponent_per_cycle(&t, &y, 0.0, &opts);
+    assert_eq!(
+        (c.class, c.quasi_periodic),
+        (Periodic, true),
+        "{}",
+        c.reason
+    );
+}
+
+#[test]
+fn without_exponent_the_vote_decides() {
+    let (t, y) = lorenz(1.0);
+    let c = run(&t, &y, &ClassifyOptions::default());
+    assert!(c.reason.starts_with("chaotic, by vote 2:0"), "{}", c.reason);
+    let (t, y) = two_tone(1.0);
+    let c = run(&t, &y, &ClassifyOptions::default());
+    assert!(
+        c.reason.starts_with("quasi-periodic, by vote 0:2"),
+        "{}",
+        c.reason
+    );
 }

@@ -62,7 +62,10 @@ pub mod spectrum;
 mod testutil;
 pub mod zero_one;
 
-pub use classify::{classify, Classification, ClassifyOptions, ResponseClass, ResponseInput};
+pub use classify::{
+    classify, Classification, ClassifyOptions, ResponseClass, ResponseInput,
+    LYAPUNOV_DECISIVE_FACTOR,
+};
 pub use envelope::{envelope, Envelope};
 pub use error::ClassifyError;
 pub use lyapunov::{
