@@ -401,6 +401,29 @@ mod tests {
         assert!(lambda.abs() / f < 0.1, "λ = {lambda}, f = {f}");
     }
 
+    /// The same two cases with the default 2-s record (1-s transient): 205 m/s is chaotic,
+    /// decided by its Lyapunov exponent (≈ 0.49 per cycle, above twice the 0.1 threshold)
+    /// although its spectrum (broadband 0.02) and 0–1 test (K 0.47) still read regular on
+    /// the short record — the weighted vote alone tied and read quasi-periodic.
+    #[test]
+    fn rigid_ka800_chaos_on_the_default_record() {
+        let airfoil = seed("rigid", 800);
+        let options = ResponseOptions::default();
+        let p = respond(&airfoil, &at(&airfoil, 200.0), 1.0, &options).unwrap();
+        assert_eq!(p.class, Some(ResponseClass::Periodic), "{}", p.note);
+        assert_eq!(p.period, Some(2));
+        let c = respond(&airfoil, &at(&airfoil, 205.0), 1.0, &options).unwrap();
+        assert_eq!(c.class, Some(ResponseClass::Chaotic), "{}", c.note);
+        assert!(
+            c.note
+                .starts_with("chaotic, decided by the Lyapunov exponent"),
+            "{}",
+            c.note
+        );
+        let lambda = c.classification.as_ref().unwrap().largest_lyapunov.unwrap();
+        assert!(lambda / c.frequency_hz.unwrap() > 0.2, "λ = {lambda}");
+    }
+
     /// The seed's Figs. 16–17 (rigid, K_α = 800, α₀/s = 1): periodic (period 2) at 200 m/s,
     /// chaotic at 205 m/s with a positive largest exponent that does not depend on the
     /// Benettin settings: halving the renormalisation interval or the separation changes it
