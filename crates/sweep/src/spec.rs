@@ -49,7 +49,9 @@ pub struct SweepSpec {
     /// Largest Lyapunov exponent for responses without a period.
     #[serde(default)]
     pub lyapunov: LyapunovSpec,
-    /// Classifier settings overriding [`ClassifyOptions::default`] field by field.
+    /// Classifier settings overriding the airfoil responses' defaults
+    /// (`ResponseOptions::default().classify`: [`ClassifyOptions::default`] with the
+    /// Lyapunov threshold 0.1 per cycle) field by field.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub classifier: Option<Value>,
     /// Test hook: make chosen points fail (see [`Injection`]).
@@ -469,9 +471,10 @@ pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Merge the spec's classifier object over the defaults, rejecting unknown fields.
+/// Merge the spec's classifier object over the defaults of the airfoil responses (those
+/// `freeplay simulate` uses), rejecting unknown fields.
 fn resolve_classifier(overrides: Option<&Value>) -> Result<ClassifyOptions, SweepError> {
-    let mut base = serde_json::to_value(ClassifyOptions::default())
+    let mut base = serde_json::to_value(ResponseOptions::default().classify)
         .map_err(|e| SweepError::Other(e.to_string()))?;
     if let Some(o) = overrides {
         merge(&mut base, o, "classifier")?;
@@ -599,5 +602,22 @@ mod tests {
             s.options.classify.cluster_tol,
             ClassifyOptions::default().cluster_tol
         );
+    }
+
+    #[test]
+    fn classifier_defaults_are_the_responses() {
+        // A sweep point classifies like `freeplay simulate`: the same Lyapunov threshold
+        // (0.1 per cycle, not the bare classifier's 0.01, below an LCO's finite-time bias).
+        let s = Sweep::from_json(&spec(""), &models()).unwrap();
+        let mut want = ResponseOptions::default().classify;
+        want.transient_time = s.options.classify.transient_time;
+        assert_eq!(s.options.classify, want);
+        assert_eq!(s.options.classify.lyapunov_per_cycle, 0.1);
+        let s = Sweep::from_json(
+            &spec(", \"classifier\": {\"lyapunov_per_cycle\": 0.05}"),
+            &models(),
+        )
+        .unwrap();
+        assert_eq!(s.options.classify.lyapunov_per_cycle, 0.05);
     }
 }
