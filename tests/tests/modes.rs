@@ -110,3 +110,29 @@ fn bad_model_files_exit_2_naming_the_field() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read model file"));
 }
+
+/// `freeplay ... | head`: a closed stdout ends the process by SIGPIPE, quietly, not with a
+/// panic message from `println!`.
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(common::binary())
+        .current_dir(common::root())
+        .args(["modes", "sweeps/models/flexible-ka2400.json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Close the read end before the program writes (it assembles the model first).
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // SIGPIPE (13); success only if the program won the race and wrote before the close.
+    assert!(
+        out.status.signal() == Some(13) || out.status.success(),
+        "status {:?}: {stderr}",
+        out.status
+    );
+}

@@ -45,7 +45,19 @@ enum Command {
     Plot(commands::plot::Args),
 }
 
+/// Die quietly when stdout is a closed pipe (`freeplay ... | head`), as Unix tools do,
+/// instead of panicking in `println!` (Rust ignores SIGPIPE by default).
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: sets one signal's disposition to the default, at the start of `main`, before
+    // any other thread exists; no handler code runs.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Modes(args) => commands::modes::run(&args),

@@ -24,6 +24,8 @@ pub mod response;
 pub mod simulate;
 pub mod statespace;
 pub mod structure;
+#[cfg(test)]
+mod test_support;
 
 pub use airfoil::Airfoil;
 pub use error::ModelError;

@@ -343,14 +343,7 @@ mod tests {
     use super::*;
     use crate::ModelSpec;
 
-    fn seed(kind: &str, ka: u32) -> Airfoil {
-        let text = std::fs::read_to_string(format!(
-            "{}/../../sweeps/models/{kind}-ka{ka}.json",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .unwrap();
-        Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
-    }
+    use crate::test_support::seed;
 
     fn at(airfoil: &Airfoil, u: f64) -> StateSpace {
         let rfa = airfoil.fit_rfa(0.0).unwrap();
@@ -452,5 +445,46 @@ mod tests {
                 "{other} vs {lambda}"
             );
         }
+    }
+
+    /// Modal convergence of a nonlinear response (flexible, K_α = 2400, 160 m/s,
+    /// α₀/s = 2; the seed's Fig. 15 calls it an LCO): the amplitude converges with the
+    /// fictitious-mass modes kept — 13.794 (4), 13.371 (6), 13.374 (8) against 13.4 for the
+    /// full 18-DOF model — but the 4- and 6-mode models carry a period-5 modulation (their
+    /// Poincaré sections repeat after 5 crossings, not 1, within 2 % of peak-to-peak) that
+    /// is gone with 8 modes, which give the symmetric period-1 LCO of the full model.
+    /// Required: 6 vs 8 modes within 0.1 % (measured 0.025 %), 4 vs 8 within 5 % (3.1 %),
+    /// and the 8-mode class LCO. The seed's 4 modes classify this point as periodic; the
+    /// default stays the seed's, and docs/validation.md tells users to check convergence.
+    #[test]
+    fn flexible_ka2400_nonlinear_response_converges_with_modes() {
+        let text = crate::test_support::model_text("flexible-ka2400");
+        let response = |modes: usize| {
+            let mut spec = ModelSpec::from_json(&text).unwrap();
+            spec.reduction.modes = modes;
+            let airfoil = Airfoil::new(&spec).unwrap();
+            respond(
+                &airfoil,
+                &at(&airfoil, 160.0),
+                2.0,
+                &ResponseOptions::default(),
+            )
+            .unwrap()
+        };
+        let (four, six, eight) = (response(4), response(6), response(8));
+        let a8 = eight.pitch_amplitude_ratio;
+        assert_eq!(eight.class, Some(ResponseClass::Lco), "{}", eight.note);
+        assert_eq!(eight.period, Some(1));
+        assert!(
+            (six.pitch_amplitude_ratio - a8).abs() < 1e-3 * a8,
+            "{} vs {a8}",
+            six.pitch_amplitude_ratio
+        );
+        assert!(
+            (four.pitch_amplitude_ratio - a8).abs() < 5e-2 * a8,
+            "{} vs {a8}",
+            four.pitch_amplitude_ratio
+        );
+        assert_eq!(four.period, Some(5), "{}", four.note);
     }
 }

@@ -342,14 +342,7 @@ mod tests {
     use super::*;
     use crate::{Airfoil, ModelSpec};
 
-    fn seed(kind: &str, ka: u32) -> Airfoil {
-        let text = std::fs::read_to_string(format!(
-            "{}/../../sweeps/models/{kind}-ka{ka}.json",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .unwrap();
-        Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
-    }
+    use crate::test_support::seed;
 
     fn run_case(airfoil: &Airfoil, u: f64, gap: f64, a0: f64, duration: f64) -> Simulation {
         let rfa = airfoil.fit_rfa(0.0).unwrap();
@@ -483,16 +476,9 @@ mod tests {
 #[cfg(test)]
 mod validation {
     use super::*;
-    use crate::{Airfoil, ModelSpec};
+    use crate::Airfoil;
 
-    fn seed(kind: &str, ka: u32) -> Airfoil {
-        let text = std::fs::read_to_string(format!(
-            "{}/../../sweeps/models/{kind}-ka{ka}.json",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .unwrap();
-        Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
-    }
+    use crate::test_support::seed;
 
     /// Seed Fig. 8: free (in vacuo) response of the fictitious-mass model against the full
     /// 18-DOF model, linear (s = 0) and α₀/s = 10, from the same physical initial condition,

@@ -301,17 +301,9 @@ impl StateSpace {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ModelSpec;
     use num_complex::Complex64;
 
-    fn seed(kind: &str, ka: u32) -> Airfoil {
-        let text = std::fs::read_to_string(format!(
-            "{}/../../sweeps/models/{kind}-ka{ka}.json",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .unwrap();
-        Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
-    }
+    use crate::test_support::seed;
 
     /// At U = 0 the eigenvalues are those of the modally damped reduced structure:
     /// λ = −ζω ± iω√(1 − ζ²) for each reduced-model frequency ω.
