@@ -20,6 +20,7 @@
 pub mod describing;
 pub mod divergence;
 pub mod eigen;
+mod illinois;
 pub mod pk;
 pub mod study;
 pub mod system;

@@ -22,6 +22,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::eigen::{complex_eigen, mac};
+use super::illinois::{illinois, End};
 use super::system::{complexify, AeroTable, FlutterSystem};
 use super::vg::{invert, solve_matched, FlutterPoint};
 use crate::error::ModelError;
@@ -490,56 +491,25 @@ fn refine_speed(
             break;
         }
     }
-    let (mut ua, mut ub) = (speeds[ja], speeds[jb]);
-    let (mut fa, mut fb) = (f(&ra), f(&rb));
-    let mut best = (ub, rb.clone());
+    let (fa, fb) = (f(&ra), f(&rb));
     if !(fa < 0.0 && fb >= 0.0) {
         return Ok(None);
     }
-    if fb == 0.0 {
-        return Ok(Some(best));
-    }
-    let mut side = 0;
-    for _ in 0..200 {
-        let uc = (ua * fb - ub * fa) / (fb - fa);
-        let uc = if uc > ua.min(ub) && uc < ua.max(ub) {
-            uc
-        } else {
-            0.5 * (ua + ub)
-        };
-        let guess = if (uc - ua).abs() < (uc - ub).abs() {
-            &ra
-        } else {
-            &rb
-        };
-        let (rc, _) = solver.solve_mode(uc, guess, true)?;
-        let fc = f(&rc);
-        best = (uc, rc.clone());
-        if fc == 0.0 || !fc.is_finite() {
-            break;
-        }
-        if fc.signum() == fb.signum() {
-            ub = uc;
-            fb = fc;
-            rb = rc;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            ua = uc;
-            fa = fc;
-            ra = rc;
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
-        if (ub - ua).abs() <= solver.options.tolerance * ua.abs().max(ub.abs()) {
-            break;
-        }
-    }
-    Ok(Some(best))
+    let a = End {
+        x: speeds[ja],
+        f: fa,
+        value: ra,
+    };
+    let b = End {
+        x: speeds[jb],
+        f: fb,
+        value: rb,
+    };
+    illinois(a, b, solver.options.tolerance, |u, guess| {
+        let (root, _) = solver.solve_mode(u, guess, true)?;
+        Ok((f(&root), root))
+    })
+    .map(Some)
 }
 
 /// The p-k analysis at the model's Mach: fixed, or matched at the flutter speed

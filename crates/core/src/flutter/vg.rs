@@ -20,6 +20,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::eigen::{complex_eigen, mac};
+use super::illinois::{illinois, End};
 use super::system::{complexify, AeroTable, FlutterSystem};
 use crate::error::ModelError;
 use crate::model::MachSpec;
@@ -391,59 +392,26 @@ fn refine_crossing(
     gs: f64,
     tolerance: f64,
 ) -> Result<(f64, Complex64), ModelError> {
-    let (mut ka, mut ea) = (a.0, a.1.clone());
-    let (mut kb, mut eb) = (b.0, b.1.clone());
     let f = |e: &Eig| e.z.im / e.z.re - gs;
-    let (mut fa, mut fb) = (f(&ea), f(&eb));
-    if fb == 0.0 {
-        return Ok((kb, eb.z));
-    }
-    let mut side = 0;
-    let mut best = (kb, eb.z);
-    for _ in 0..200 {
-        let kc = (ka * fb - kb * fa) / (fb - fa);
-        let kc = if kc > ka.min(kb) && kc < ka.max(kb) {
-            kc
-        } else {
-            0.5 * (ka + kb)
-        };
-        let reference = if (kc - ka).abs() < (kc - kb).abs() {
-            &ea
-        } else {
-            &eb
-        };
-        let eigs = solver.solve(kc)?;
-        let ec = eigs
+    let a = End {
+        x: a.0,
+        f: f(a.1),
+        value: a.1.clone(),
+    };
+    let b = End {
+        x: b.0,
+        f: f(b.1),
+        value: b.1.clone(),
+    };
+    let (k, eig) = illinois(a, b, tolerance, |k, reference| {
+        let eig = solver
+            .solve(k)?
             .into_iter()
             .max_by(|x, y| score(reference, x).total_cmp(&score(reference, y)))
             .expect("non-empty spectrum");
-        let fc = f(&ec);
-        best = (kc, ec.z);
-        if fc == 0.0 || !fc.is_finite() {
-            break;
-        }
-        if fc.signum() == fb.signum() {
-            kb = kc;
-            fb = fc;
-            eb = ec;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            ka = kc;
-            fa = fc;
-            ea = ec;
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
-        if (kb - ka).abs() <= tolerance * ka.abs().max(kb.abs()) {
-            break;
-        }
-    }
-    Ok(best)
+        Ok((f(&eig), eig))
+    })?;
+    Ok((k, eig.z))
 }
 
 /// The V-g analysis at the model's Mach number: fixed, or matched (`M = U_F/a`, see

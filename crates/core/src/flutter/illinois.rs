@@ -1,0 +1,119 @@
+//! Illinois false position on a bracketed sign change, carrying what was computed at each
+//! end (a tracked root or eigenvalue) so the next evaluation can continue from the nearer
+//! one. Used by the V-g and p-k crossing refinements.
+
+/// One end of a bracket: the abscissa, the function there, and what was computed there.
+#[derive(Debug, Clone)]
+pub(crate) struct End<T> {
+    /// Abscissa (a reduced frequency or an airspeed).
+    pub x: f64,
+    /// The function value at `x`.
+    pub f: f64,
+    /// What was computed at `x`.
+    pub value: T,
+}
+
+/// A zero of `f` between `a` and `b` (`f(a)` and `f(b)` of opposite signs, or `f(b) = 0`)
+/// by the Illinois variant of false position (Dowell & Jarratt 1971): the secant point of
+/// the bracket (bisection if it falls outside), and the retained end's value halved when
+/// the same end is kept twice, which restores superlinear convergence.
+///
+/// `eval(x, nearer)` returns `(f(x), value at x)`; `nearer` is the value at the bracket end
+/// nearer to `x`, the continuation guess. Stops when `f = 0` or is not finite, when the
+/// bracket is narrower than `tolerance` relative to its larger end, or after 200
+/// evaluations. Returns the last point evaluated (`b` when `f(b) = 0`).
+pub(crate) fn illinois<T: Clone, E>(
+    a: End<T>,
+    b: End<T>,
+    tolerance: f64,
+    mut eval: impl FnMut(f64, &T) -> Result<(f64, T), E>,
+) -> Result<(f64, T), E> {
+    let (mut a, mut b) = (a, b);
+    if b.f == 0.0 {
+        return Ok((b.x, b.value));
+    }
+    let mut best = (b.x, b.value.clone());
+    let mut side = 0;
+    for _ in 0..200 {
+        let c = (a.x * b.f - b.x * a.f) / (b.f - a.f);
+        let c = if c > a.x.min(b.x) && c < a.x.max(b.x) {
+            c
+        } else {
+            0.5 * (a.x + b.x)
+        };
+        let nearer = if (c - a.x).abs() < (c - b.x).abs() {
+            &a.value
+        } else {
+            &b.value
+        };
+        let (fc, value) = eval(c, nearer)?;
+        best = (c, value.clone());
+        if fc == 0.0 || !fc.is_finite() {
+            break;
+        }
+        let end = End { x: c, f: fc, value };
+        if fc.signum() == b.f.signum() {
+            b = end;
+            if side == -1 {
+                a.f *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = end;
+            if side == 1 {
+                b.f *= 0.5;
+            }
+            side = 1;
+        }
+        if (b.x - a.x).abs() <= tolerance * a.x.abs().max(b.x.abs()) {
+            break;
+        }
+    }
+    Ok(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// x³ − 2 on [0.5, 2]: the cube root of 2 to 1e-12 relative within a few tens of
+    /// evaluations (plain false position needs hundreds here: the right end would stick),
+    /// the carried value is the one computed at the returned point, and each evaluation
+    /// is handed the value of the nearer end.
+    #[test]
+    fn finds_the_cube_root_of_two_and_carries_values() {
+        let f = |x: f64| x * x * x - 2.0;
+        let end = |x: f64| End {
+            x,
+            f: f(x),
+            value: (x, 0usize),
+        };
+        let mut calls = 0;
+        let (x, value) = illinois(end(0.5), end(2.0), 1e-14, |x, nearer: &(f64, usize)| {
+            calls += 1;
+            assert!(nearer.0 >= 0.5 && nearer.0 <= 2.0);
+            Ok::<_, ()>((f(x), (x, calls)))
+        })
+        .unwrap();
+        let root = 2f64.cbrt();
+        assert!((x - root).abs() < 1e-12 * root, "{x} vs {root}");
+        assert_eq!(value, (x, calls));
+        assert!(calls < 40, "{calls} evaluations");
+        // f(b) = 0: b itself, nothing evaluated.
+        let zero = End {
+            x: 1.0,
+            f: 0.0,
+            value: (1.0, 0usize),
+        };
+        let (x, _) = illinois(
+            end(0.5),
+            zero,
+            1e-14,
+            |_, _: &(f64, usize)| -> Result<_, ()> {
+                panic!("no evaluation expected when f(b) = 0")
+            },
+        )
+        .unwrap();
+        assert_eq!(x, 1.0);
+    }
+}
