@@ -449,8 +449,8 @@ mod tests {
 
     /// Modal convergence of a nonlinear response (flexible, K_α = 2400, 160 m/s,
     /// α₀/s = 2; the seed's Fig. 15 calls it an LCO): the amplitude converges with the
-    /// fictitious-mass modes kept — 13.794 (4), 13.371 (6), 13.374 (8) against 13.4 for the
-    /// full 18-DOF model — but the 4- and 6-mode models carry a period-5 modulation (their
+    /// fictitious-mass modes kept — 13.794 (4), 13.371 (6), 13.374 (8) against 13.372 for the
+    /// full 18-DOF model (`freeplay simulate --full-order`, 4 min) — but the 4- and 6-mode models carry a period-5 modulation (their
     /// Poincaré sections repeat after 5 crossings, not 1, within 2 % of peak-to-peak) that
     /// is gone with 8 modes, which give the symmetric period-1 LCO of the full model.
     /// Required: 6 vs 8 modes within 0.1 % (measured 0.025 %), 4 vs 8 within 5 % (3.1 %),
