@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{root, rows, rows_by_file, run, temp_file};
+use common::{assert_same_dataset, root, run, temp_file};
 
 /// 8 points in 4 chunks (one velocity each): damped, LCO, and divergent speeds of the rigid
 /// K_α = 2400 section, on short records; the point (240, 3) fails by injection.
@@ -177,8 +177,7 @@ fn the_array_script_run_task_by_task_equals_the_single_run() {
     assert_eq!(status["complete"], true, "{status}");
     assert_eq!(status["success"], true, "{status}");
     assert_eq!(status["done_points"], 8);
-    assert_eq!(rows_by_file(&array, "map"), rows_by_file(&single, "map"));
-    assert_eq!(rows(&array, "map"), rows(&single, "map"));
+    assert_eq!(assert_same_dataset(&array, &single, "map"), 8);
     // A task resubmitted after completion computes nothing.
     let out = Command::new("bash")
         .arg(&script)

@@ -5,7 +5,9 @@
 //! Checks: the 4-task array's dataset equals the single-process run row for row (every
 //! column but `elapsed_s`) and file by file; a task cancelled mid-run (`scancel`) leaves its
 //! later chunks missing, the finalize job reports them (exit 3, no `_SUCCESS`), and the
-//! resubmitted task resumes (skips its finished chunk) and completes the identical dataset.
+//! resubmitted task resumes (skips its finished chunk) and completes the identical dataset;
+//! a task requeued mid-run (`scontrol requeue`, what preemption does) runs again, resumes,
+//! and the dataset is again identical.
 
 mod common;
 
@@ -13,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use common::{binary, root, rows, rows_by_file, run};
+use common::{binary, root, run};
 
 /// Longest wait for SLURM jobs: the whole ci sweep takes about 10 s of 2 cores.
 const JOB_TIMEOUT: Duration = Duration::from_secs(600);
@@ -119,13 +121,9 @@ fn log(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join("slurm/logs").join(name)).unwrap_or_default()
 }
 
-fn assert_same_dataset(array: &Path, single: &Path) {
-    assert_eq!(rows_by_file(array, "map"), rows_by_file(single, "map"));
-    let (a, s) = (rows(array, "map"), rows(single, "map"));
-    assert_eq!(a.len(), 72);
-    for (i, (x, y)) in a.iter().zip(&s).enumerate() {
-        assert_eq!(x, y, "row {i} differs");
-    }
+/// The array's dataset is the single run's: 72 rows of ci.json.
+fn assert_same_as_single(array: &Path, single: &Path) {
+    assert_eq!(common::assert_same_dataset(array, single, "map"), 72);
 }
 
 #[test]
@@ -166,7 +164,7 @@ fn a_slurm_array_equals_the_single_run_even_after_a_cancelled_task() {
         "{}",
         log(&plain, "finalize.out")
     );
-    assert_same_dataset(&plain, &single);
+    assert_same_as_single(&plain, &single);
 
     // 2. Cancel task 0 once its first chunk (chunk 0) is on disk and before its last
     // (chunk 8): it then has chunks 4 and 8 to do, about 2 s. Should the task finish
@@ -220,10 +218,74 @@ fn a_slurm_array_equals_the_single_run_even_after_a_cancelled_task() {
         (Some(true), Some(true)),
         "{s}"
     );
-    assert_same_dataset(&dir, &single);
+    assert_same_as_single(&dir, &single);
     let out = run(&["sweep", "--out", dir.to_str().unwrap(), "--finalize"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
-    for d in [single, plain, dir] {
+
+    // 3. What preemption does: `scontrol requeue` of task 1 after its first chunk (chunk
+    // 1). SLURM kills it and runs it again (#SBATCH --requeue); the second run resumes,
+    // skipping what the first finished, and the finalize job waits for it.
+    let requeued = out_dir("requeue");
+    let (array, finalize) = emit_and_submit(&requeued);
+    let first = requeued.join("map/part-00001.parquet");
+    let start = Instant::now();
+    while !first.exists() {
+        assert!(start.elapsed() < JOB_TIMEOUT, "task 1 never wrote chunk 1");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let task = format!("{array}_1");
+    slurm("scontrol", &["requeue", &task]);
+    // SLURM holds a requeued job back for about 2 minutes (BeginTime): once it is pending
+    // again, let it start now.
+    // (Should it run again at once, or be gone already, there is nothing to release.)
+    let start = Instant::now();
+    let starts = |dir: &Path| {
+        log(dir, "task-1.out")
+            .lines()
+            .filter(|l| l.contains("shard 1/4 has 3 chunks"))
+            .count()
+    };
+    loop {
+        let show = Command::new("scontrol")
+            .args(["show", "job", &task])
+            .output()
+            .unwrap();
+        if String::from_utf8_lossy(&show.stdout).contains("JobState=PENDING") {
+            slurm(
+                "scontrol",
+                &["update", &format!("jobid={task}"), "StartTime=now"],
+            );
+            break;
+        }
+        if starts(&requeued) >= 2 || !active_jobs().contains(&array) {
+            break;
+        }
+        assert!(
+            start.elapsed() < JOB_TIMEOUT,
+            "task 1 never went back to pending"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    wait_for(&[&array, &finalize]);
+    let l = log(&requeued, "task-1.out");
+    let starts: Vec<&str> = l
+        .lines()
+        .filter(|l| l.contains("shard 1/4 has 3 chunks"))
+        .collect();
+    assert_eq!(starts.len(), 2, "task 1 ran {} times: {l}", starts.len());
+    assert!(
+        !starts[1].contains(" 0 on disk"),
+        "the requeued run did not resume: {l}"
+    );
+    let s = status(&requeued);
+    assert_eq!(
+        (s["complete"].as_bool(), s["success"].as_bool()),
+        (Some(true), Some(true)),
+        "{s}"
+    );
+    assert!(log(&requeued, "finalize.out").contains("state: complete"));
+    assert_same_as_single(&requeued, &single);
+    for d in [single, plain, dir, requeued] {
         let _ = std::fs::remove_dir_all(d);
     }
 }

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{binary, parts, root, rows, rows_by_file, run, temp_file, Row};
+use common::{assert_same_dataset, binary, parts, root, rows, run, temp_file, Row};
 use parquet::basic::{Compression, ConvertedType, Repetition, Type as Physical};
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
@@ -234,10 +234,8 @@ fn rows_do_not_depend_on_the_thread_count() {
             "--quiet",
         ]));
     }
-    assert_eq!(rows_by_file(&one, "map"), rows_by_file(&two, "map"));
+    assert_eq!(assert_same_dataset(&one, &two, "map"), 6);
     let a = rows(&one, "map");
-    assert_eq!(a.len(), 6);
-    assert_eq!(a, rows(&two, "map"));
     let classes: BTreeSet<String> = a.iter().filter_map(|r| text(r, "class")).collect();
     assert!(
         classes.contains("periodic") || classes.contains("chaotic"),
@@ -307,8 +305,7 @@ fn shard_union_equals_single_run() {
     }
     assert!(sharded.join("_SUCCESS").exists());
     assert_eq!(parts(&sharded, "map").len(), 5);
-    assert_eq!(rows_by_file(&single, "map"), rows_by_file(&sharded, "map"));
-    assert_eq!(rows(&single, "map"), rows(&sharded, "map"));
+    assert_same_dataset(&single, &sharded, "map");
     for d in [single, sharded] {
         let _ = std::fs::remove_dir_all(d);
     }
@@ -375,8 +372,7 @@ fn resume_after_kill_gives_the_uninterrupted_rows() {
         "--quiet",
     ]));
     assert_eq!(parts(&killed, "map").len(), total_chunks);
-    assert_eq!(rows_by_file(&killed, "map"), rows_by_file(&fresh, "map"));
-    assert_eq!(rows(&killed, "map"), rows(&fresh, "map"));
+    assert_same_dataset(&killed, &fresh, "map");
 
     let again = sweep(&[
         spec.to_str().unwrap(),

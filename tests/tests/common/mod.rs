@@ -128,3 +128,20 @@ pub fn rows_by_file(dir: &Path, table: &str) -> Vec<(String, usize)> {
         })
         .collect()
 }
+
+/// Assert that the datasets `a` and `b` hold the same `table`: the same part files with the
+/// same row counts, and the same rows in order (every column but `elapsed_s`). Returns the
+/// number of rows.
+pub fn assert_same_dataset(a: &Path, b: &Path, table: &str) -> usize {
+    assert_eq!(
+        rows_by_file(a, table),
+        rows_by_file(b, table),
+        "part files differ"
+    );
+    let (x, y) = (rows(a, table), rows(b, table));
+    assert_eq!(x.len(), y.len(), "row counts differ");
+    for (i, (p, q)) in x.iter().zip(&y).enumerate() {
+        assert_eq!(p, q, "{table} row {i} differs");
+    }
+    x.len()
+}

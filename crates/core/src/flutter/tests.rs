@@ -482,10 +482,11 @@ fn dlm_against_theodorsen_flutter() {
     assert!(dlm_div > th_div && rel(dlm_div, th_div) < 0.04);
 }
 
-/// The same at AR 100 (100 spanwise boxes: 25× the influence cost, ~13 s): ignored by
-/// default, `cargo test --release -p freeplay-core dlm_ar100 -- --ignored`.
+/// The same at AR 100 (100 spanwise boxes: 25× the influence cost, ~13 s): the finite-span
+/// effect on flutter and divergence is small (214.088 m/s at AR 100 vs 213.785 at AR 20,
+/// 217.60 for the strip theory of Theodorsen; docs/validation.md), pinned to 1e-4 so a
+/// change in the kernel or the span discretization shows.
 #[test]
-#[ignore]
 fn dlm_ar100_flutter() {
     let mut spec = model("rigid-ka2400");
     spec.aero.aspect_ratio = 100.0;
