@@ -117,6 +117,16 @@ fn status(dir: &Path) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+/// `--status` says complete with `_SUCCESS` written.
+fn assert_complete(dir: &Path) {
+    let s = status(dir);
+    assert_eq!(
+        (s["complete"].as_bool(), s["success"].as_bool()),
+        (Some(true), Some(true)),
+        "{s}"
+    );
+}
+
 fn log(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join("slurm/logs").join(name)).unwrap_or_default()
 }
@@ -146,12 +156,7 @@ fn a_slurm_array_equals_the_single_run_even_after_a_cancelled_task() {
     let plain = out_dir("plain");
     let (array, finalize) = emit_and_submit(&plain);
     wait_for(&[&array, &finalize]);
-    let s = status(&plain);
-    assert_eq!(
-        (s["complete"].as_bool(), s["success"].as_bool()),
-        (Some(true), Some(true)),
-        "{s}"
-    );
+    assert_complete(&plain);
     for task in 0..4 {
         let l = log(&plain, &format!("task-{task}.out"));
         assert!(
@@ -212,12 +217,7 @@ fn a_slurm_array_equals_the_single_run_even_after_a_cancelled_task() {
         last_start.contains(&format!("{} on disk", 3 - missing.len())),
         "the resubmitted task did not skip its finished chunks: {last_start}"
     );
-    let s = status(&dir);
-    assert_eq!(
-        (s["complete"].as_bool(), s["success"].as_bool()),
-        (Some(true), Some(true)),
-        "{s}"
-    );
+    assert_complete(&dir);
     assert_same_as_single(&dir, &single);
     let out = run(&["sweep", "--out", dir.to_str().unwrap(), "--finalize"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
@@ -277,12 +277,7 @@ fn a_slurm_array_equals_the_single_run_even_after_a_cancelled_task() {
         !starts[1].contains(" 0 on disk"),
         "the requeued run did not resume: {l}"
     );
-    let s = status(&requeued);
-    assert_eq!(
-        (s["complete"].as_bool(), s["success"].as_bool()),
-        (Some(true), Some(true)),
-        "{s}"
-    );
+    assert_complete(&requeued);
     assert!(log(&requeued, "finalize.out").contains("state: complete"));
     assert_same_as_single(&requeued, &single);
     for d in [single, plain, dir, requeued] {
