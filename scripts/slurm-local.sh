@@ -24,9 +24,16 @@ install() {
   fi
   [ "$(id -u)" = 0 ] || die "installing slurm-wlm and munge needs root"
   echo "slurm-local: installing slurm-wlm and munge (Debian packages)" >&2
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-    slurm-wlm munge >/dev/null
+  local attempt
+  for attempt in 1 2 3; do # a transient mirror failure should not fail CI
+    if apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+      --no-install-recommends slurm-wlm munge >/dev/null; then
+      return
+    fi
+    echo "slurm-local: apt-get failed (attempt $attempt of 3)" >&2
+    sleep 5
+  done
+  die "could not install slurm-wlm and munge"
 }
 
 start_munge() {
