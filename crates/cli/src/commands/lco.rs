@@ -1,12 +1,14 @@
 //! `freeplay lco MODEL.json --amplitude-ratios 1.2,1.5,2,2.5,3,5,10 [--json]`:
 //! describing-function limit cycles (seed §2.1, Figs. 6–7).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use freeplay_core::flutter::{
-    describing_function_lco, vg, AeroTable, FlutterSystem, LcoOptions, VgOptions,
+    describing_function_lco, vg, AeroTable, FlutterPoint, FlutterSystem, LcoOptions, LcoResult,
+    VgOptions,
 };
+use freeplay_core::model::FreeplaySpec;
 use serde_json::json;
 
 use super::flutter::{airfoil, flutter_text, model_error, OrderArg};
@@ -31,40 +33,76 @@ pub struct Args {
     pub json: bool,
 }
 
-/// For each amplitude, the linear flutter point of the model with the pitch spring
-/// N(A)·K_α: the LCO speed and frequency; stable where the speed grows with amplitude.
-pub fn run(args: &Args) -> Result<()> {
-    let spec = read_model(&args.model)?;
+/// A describing-function LCO study and the linear flutter point it tends to, as
+/// `freeplay lco` and `freeplay plot lco` compute them.
+pub struct Study {
+    /// The model's freeplay.
+    pub freeplay: FreeplaySpec,
+    /// One LCO per amplitude, and the minimum.
+    pub result: LcoResult,
+    /// Linear flutter of the same model (pitch spring in place).
+    pub linear: Option<FlutterPoint>,
+}
+
+/// Read `model` (which must have a freeplay) and compute the LCOs at the amplitudes of
+/// `amplitude_ratios` (comma separated, each > 1).
+pub fn study(
+    model: &Path,
+    amplitude_ratios: &str,
+    order: OrderArg,
+    refine_minimum: bool,
+) -> Result<Study> {
+    let spec = read_model(model)?;
     let Some(freeplay) = spec.freeplay.clone() else {
         return Err(InputError(format!(
             "{}: the model has no \"freeplay\" (add e.g. \"freeplay\": {{\"gap_deg\": 0.5}})",
-            args.model.display()
+            model.display()
         ))
         .into());
     };
-    let ratios = parse_list("--amplitude-ratios", &args.amplitude_ratios)?;
+    let ratios = parse_list("--amplitude-ratios", amplitude_ratios)?;
     if let Some(bad) = ratios.iter().find(|r| **r <= 1.0) {
         return Err(InputError(format!(
             "--amplitude-ratios: each value must be > 1 (A/s <= 1 stays inside the gap), got {bad}"
         ))
         .into());
     }
-    let airfoil = airfoil(&args.model, &spec)?;
+    let airfoil = airfoil(model, &spec)?;
     let table = AeroTable::new();
     let options = LcoOptions {
         vg: VgOptions::default(),
-        order: args.order.into(),
-        refine_minimum: !args.no_refine,
+        order: order.into(),
+        refine_minimum,
     };
-    let r = describing_function_lco(&airfoil, &table, &ratios, &options)
-        .map_err(|e| model_error(&args.model, e))?;
+    let result = describing_function_lco(&airfoil, &table, &ratios, &options)
+        .map_err(|e| model_error(model, e))?;
     let linear = vg(
         &FlutterSystem::new(&airfoil, options.order),
         &table,
         &options.vg,
     )
-    .map_err(|e| model_error(&args.model, e))?
+    .map_err(|e| model_error(model, e))?
     .flutter;
+    Ok(Study {
+        freeplay,
+        result,
+        linear,
+    })
+}
+
+/// For each amplitude, the linear flutter point of the model with the pitch spring
+/// N(A)·K_α: the LCO speed and frequency; stable where the speed grows with amplitude.
+pub fn run(args: &Args) -> Result<()> {
+    let Study {
+        freeplay,
+        result: r,
+        linear,
+    } = study(
+        &args.model,
+        &args.amplitude_ratios,
+        args.order,
+        !args.no_refine,
+    )?;
     let minimum_speed = r.minimum.and_then(|m| m.flutter).map(|f| f.speed);
     if args.json {
         let out = json!({

@@ -4,15 +4,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use freeplay_core::flutter::{
-    describing_function_lco, divergence, vg, AeroTable, FlutterSystem, LcoOptions, Order, VgOptions,
-};
+use freeplay_core::flutter::{divergence, vg, AeroTable, FlutterSystem, Order, VgOptions};
 use freeplay_core::{Airfoil, ModelSpec};
 use freeplay_plot::{data, PlotError, Rendered};
 use serde_json::{json, Value};
 
 use super::flutter::{airfoil, model_error, OrderArg};
-use crate::input::{parse_list, read_model, InputError};
+use crate::input::{read_model, InputError};
 
 /// Arguments of `freeplay plot`.
 #[derive(Debug, clap::Args)]
@@ -346,37 +344,11 @@ fn vg_figure(args: &VgArgs) -> Result<()> {
 
 fn lco_figure(args: &LcoArgs) -> Result<()> {
     let path = out_path(&args.out, default_beside(&args.model, "-lco"))?;
-    let spec = read_model(&args.model)?;
-    let Some(freeplay) = spec.freeplay.clone() else {
-        return Err(InputError(format!(
-            "{}: the model has no \"freeplay\" (add e.g. \"freeplay\": {{\"gap_deg\": 0.5}})",
-            args.model.display()
-        ))
-        .into());
-    };
-    let ratios = parse_list("--amplitude-ratios", &args.amplitude_ratios)?;
-    if let Some(bad) = ratios.iter().find(|r| **r <= 1.0) {
-        return Err(InputError(format!(
-            "--amplitude-ratios: each value must be > 1 (A/s <= 1 stays inside the gap), got {bad}"
-        ))
-        .into());
-    }
-    let airfoil = airfoil(&args.model, &spec)?;
-    let table = AeroTable::new();
-    let options = LcoOptions {
-        vg: VgOptions::default(),
-        order: args.order.into(),
-        refine_minimum: true,
-    };
-    let r = describing_function_lco(&airfoil, &table, &ratios, &options)
-        .map_err(|e| model_error(&args.model, e))?;
-    let linear = vg(
-        &FlutterSystem::new(&airfoil, options.order),
-        &table,
-        &options.vg,
-    )
-    .map_err(|e| model_error(&args.model, e))?
-    .flutter;
+    let super::lco::Study {
+        freeplay,
+        result: r,
+        linear,
+    } = super::lco::study(&args.model, &args.amplitude_ratios, args.order, true)?;
     let minimum = r
         .minimum
         .and_then(|m| m.flutter.map(|f| (m.amplitude_ratio, f.speed)));
