@@ -98,7 +98,9 @@ impl Default for ClassifyOptions {
             growth_r_squared: 0.8,
             broadband_chaos: 0.05,
             zero_one_chaos: 0.5,
-            lyapunov_per_cycle: 0.01,
+            // Above the finite-time bias of a zero exponent (a limit cycle's 1-s Benettin
+            // estimate reads 0.045 per cycle), below chaos (≈ 0.5 per cycle in the seed).
+            lyapunov_per_cycle: 0.1,
             spectrum: SpectrumOptions::default(),
             zero_one: Some(ZeroOneOptions::default()),
         }

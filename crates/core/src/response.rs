@@ -65,12 +65,10 @@ impl Default for ResponseOptions {
             divergence_ratio: 100.0,
             rtol: 1e-8,
             output_interval: 1e-4,
-            classify: ClassifyOptions {
-                // A 1-s Benettin estimate on a known limit cycle reads 0.045 per cycle
-                // (finite-time bias); chaos in the seed's cases reads ≈ 0.5 per cycle.
-                lyapunov_per_cycle: 0.1,
-                ..ClassifyOptions::default()
-            },
+            // Its Lyapunov threshold, 0.1 per cycle, sits above a 1-s Benettin estimate's
+            // finite-time bias on a known limit cycle (0.045 per cycle) and below the
+            // seed's chaos (≈ 0.5 per cycle): `rigid_ka2400_lco_at_180` checks both.
+            classify: ClassifyOptions::default(),
             lyapunov: Some(LyapunovSettings::default()),
         }
     }

@@ -50,8 +50,8 @@ pub struct SweepSpec {
     #[serde(default)]
     pub lyapunov: LyapunovSpec,
     /// Classifier settings overriding the airfoil responses' defaults
-    /// (`ResponseOptions::default().classify`: [`ClassifyOptions::default`] with the
-    /// Lyapunov threshold 0.1 per cycle) field by field.
+    /// (`ResponseOptions::default().classify` = [`ClassifyOptions::default`], Lyapunov
+    /// threshold 0.1 per cycle) field by field.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub classifier: Option<Value>,
     /// Test hook: make chosen points fail (see [`Injection`]).
