@@ -485,4 +485,45 @@ mod tests {
         );
         assert_eq!(four.period, Some(5), "{}", four.note);
     }
+
+    /// Two methods in this code on the same limit cycles (rigid, K_α = 2400): the
+    /// describing function (first-harmonic balance of the freeplay moment, frequency
+    /// domain, V-g) and the time response (Verner 6(5) with exact switching, from
+    /// α₀/s = 5). At U = 160, 180, 200 m/s the DF amplitude whose LCO speed is U is
+    /// A/s = 3.472, 5.797, 14.319 at 143.3, 149.5, 154.4 Hz; the time response gives
+    /// max|α|/s = 3.532, 5.910, 14.883 at 143.3, 149.8, 154.9 Hz. Required: amplitude within
+    /// 5 % and frequency within 1 % (the DF drops the freeplay moment's higher harmonics,
+    /// which max|α| includes; measured 1.7 %, 1.9 %, 3.8 % and ≤ 0.3 %).
+    #[test]
+    fn describing_function_predicts_the_time_domain_lco() {
+        use crate::flutter::{lco_at, AeroTable, LcoOptions};
+        let airfoil = seed("rigid", 2400);
+        let table = AeroTable::new();
+        let options = LcoOptions::default();
+        let df = |a: f64| {
+            let p = lco_at(&airfoil, &table, a, &options).unwrap();
+            p.flutter.expect("an LCO on the stable branch")
+        };
+        for u in [160.0, 180.0, 200.0] {
+            // Bisection on the stable branch (the DF speed rises with A/s above 2.37).
+            let (mut lo, mut hi) = (2.5, 40.0);
+            assert!(df(lo).speed < u && df(hi).speed > u);
+            while hi - lo > 1e-4 * hi {
+                let mid = 0.5 * (lo + hi);
+                if df(mid).speed < u {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let a_df = 0.5 * (lo + hi);
+            let f_df = df(a_df).frequency_hz;
+            let r = respond(&airfoil, &at(&airfoil, u), 5.0, &ResponseOptions::default()).unwrap();
+            assert_eq!(r.class, Some(ResponseClass::Lco), "{u} m/s: {}", r.note);
+            let (a, f) = (r.pitch_amplitude_ratio, r.frequency_hz.unwrap());
+            eprintln!("{u} m/s: DF A/s {a_df:.4} at {f_df:.2} Hz; time domain {a:.4} at {f:.2} Hz");
+            assert!((a - a_df).abs() < 0.05 * a, "{u} m/s: {a} vs {a_df}");
+            assert!((f - f_df).abs() < 0.01 * f, "{u} m/s: {f} vs {f_df}");
+        }
+    }
 }
