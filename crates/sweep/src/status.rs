@@ -322,4 +322,37 @@ mod tests {
         assert_eq!(done.temporary_files, 0);
         std::fs::remove_dir_all(&out).unwrap();
     }
+
+    /// A bifurcation dataset has two tables: a chunk whose map file is there but whose
+    /// bifurcation file is not is missing, and finalize waits for it.
+    #[test]
+    fn a_bifurcation_chunk_needs_both_tables() {
+        let model = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../sweeps/models/rigid-ka2400.json"
+        );
+        let text = format!(
+            r#"{{"name": "status-bif", "model": {model:?}, "kind": "bifurcation",
+               "velocity": {{"values": [170, 180]}}, "a0_ratio": {{"values": [2]}},
+               "duration": 0.4, "transient": 0.2, "chunk_size": 1}}"#
+        );
+        let sweep = Sweep::from_json(&text, Path::new(".")).unwrap();
+        let out = dir("bifurcation");
+        let options = RunOptions {
+            out: out.clone(),
+            threads: 1,
+            resume: false,
+            shard: Shard::default(),
+        };
+        run(&sweep, &options, &Silent).unwrap();
+        let full = inspect(&out, &sweep).unwrap();
+        assert!(full.complete() && full.success, "{full:?}");
+        assert_eq!(full.total_chunks, 2);
+        std::fs::remove_file(part_path(&out, "bifurcation", 1)).unwrap();
+        let half = finalize(&out, &sweep).unwrap();
+        assert_eq!(half.missing_chunks, vec![1]);
+        assert_eq!(half.done_chunks, vec![0]);
+        assert!(!half.success && !out.join("_SUCCESS").exists());
+        std::fs::remove_dir_all(&out).unwrap();
+    }
 }
