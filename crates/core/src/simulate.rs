@@ -148,6 +148,25 @@ pub struct Simulation {
 /// the full-order seed model (18 DOF) with 2–4 lags.
 pub const STATE_SIZES: [usize; 14] = [4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60, 72, 90, 108];
 
+/// Return `f::<N>(args)` for the smallest compiled state size `N` ≥ `n` (the sizes of
+/// [`STATE_SIZES`], listed again here because const generics need literals), or
+/// [`SimulationError::StateTooLarge`].
+macro_rules! with_state_size {
+    ($n:expr, $f:ident $args:tt) => {
+        with_state_size!(@sizes $n, $f $args; 4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60, 72, 90, 108)
+    };
+    (@sizes $n:expr, $f:ident $args:tt; $($size:literal),*) => {{
+        let n = $n;
+        $(if n <= $size {
+            return $f::<$size> $args;
+        })*
+        Err(SimulationError::StateTooLarge {
+            size: n,
+            max: STATE_SIZES[STATE_SIZES.len() - 1],
+        })
+    }};
+}
+
 /// Integrate `ss` from `x0` over `options.duration`.
 pub fn simulate(
     ss: &StateSpace,
@@ -155,17 +174,7 @@ pub fn simulate(
     options: &SimulationOptions,
 ) -> Result<Simulation, SimulationError> {
     options.validate()?;
-    let n = ss.size();
-    macro_rules! dispatch {
-        ($($size:literal),*) => {
-            $(if n <= $size { return run::<$size>(ss, x0, options); })*
-        };
-    }
-    dispatch!(4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60, 72, 90, 108);
-    Err(SimulationError::StateTooLarge {
-        size: n,
-        max: STATE_SIZES[STATE_SIZES.len() - 1],
-    })
+    with_state_size!(ss.size(), run(ss, x0, options))
 }
 
 /// Advance `state` (length `ss.size()`) by `duration` seconds without output, with
@@ -178,17 +187,7 @@ pub fn advance(
     rtol: f64,
     atol: f64,
 ) -> Result<Stats, SimulationError> {
-    let n = ss.size();
-    macro_rules! dispatch {
-        ($($size:literal),*) => {
-            $(if n <= $size { return advance_fixed::<$size>(ss, state, duration, rtol, atol); })*
-        };
-    }
-    dispatch!(4, 6, 8, 12, 16, 18, 24, 30, 36, 48, 60, 72, 90, 108);
-    Err(SimulationError::StateTooLarge {
-        size: n,
-        max: STATE_SIZES[STATE_SIZES.len() - 1],
-    })
+    with_state_size!(ss.size(), advance_fixed(ss, state, duration, rtol, atol))
 }
 
 fn dead_band<const N: usize>(ss: &StateSpace) -> DeadBand<N> {
