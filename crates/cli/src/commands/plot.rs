@@ -49,11 +49,9 @@ pub struct OutArgs {
     pub json: bool,
 }
 
-/// Arguments of `freeplay plot map`.
+/// The linear flutter line of a dataset figure (`map`, `bifurcation`).
 #[derive(Debug, clap::Args)]
-pub struct MapArgs {
-    /// The sweep output directory (with `map/part-*.parquet`).
-    pub dir: PathBuf,
+pub struct FlutterLineArgs {
     /// Linear flutter speed to draw (m/s); default: the dataset's recorded value, else the
     /// V-g flutter speed of the dataset's model.
     #[arg(long)]
@@ -61,6 +59,16 @@ pub struct MapArgs {
     /// Draw no flutter line (and compute none).
     #[arg(long, conflicts_with = "flutter_speed")]
     pub no_flutter: bool,
+}
+
+/// Arguments of `freeplay plot map`.
+#[derive(Debug, clap::Args)]
+pub struct MapArgs {
+    /// The sweep output directory (with `map/part-*.parquet`).
+    pub dir: PathBuf,
+    /// The linear flutter line.
+    #[command(flatten)]
+    pub flutter: FlutterLineArgs,
     /// Output file (default `DIR/map.png`) and `--json`.
     #[command(flatten)]
     pub out: OutArgs,
@@ -71,13 +79,9 @@ pub struct MapArgs {
 pub struct DatasetArgs {
     /// The sweep output directory (with `bifurcation/part-*.parquet`).
     pub dir: PathBuf,
-    /// Linear flutter speed to draw (m/s); default: the dataset's recorded value, else the
-    /// V-g flutter speed of the dataset's model.
-    #[arg(long)]
-    pub flutter_speed: Option<f64>,
-    /// Draw no flutter line (and compute none).
-    #[arg(long, conflicts_with = "flutter_speed")]
-    pub no_flutter: bool,
+    /// The linear flutter line.
+    #[command(flatten)]
+    pub flutter: FlutterLineArgs,
     /// Output file (default `DIR/bifurcation.png`) and `--json`.
     #[command(flatten)]
     pub out: OutArgs,
@@ -221,8 +225,8 @@ fn map(args: &MapArgs) -> Result<()> {
     let path = out_path(&args.out, args.dir.join("map.png"))?;
     let mut d = data::read_map(&args.dir).map_err(plot_error)?;
     d.flutter_speed = resolve_flutter(
-        args.flutter_speed,
-        args.no_flutter,
+        args.flutter.flutter_speed,
+        args.flutter.no_flutter,
         d.flutter_speed,
         &d.metadata,
     )?;
@@ -266,8 +270,8 @@ fn bifurcation(args: &DatasetArgs) -> Result<()> {
     let path = out_path(&args.out, args.dir.join("bifurcation.png"))?;
     let mut d = data::read_bifurcation(&args.dir).map_err(plot_error)?;
     d.flutter_speed = resolve_flutter(
-        args.flutter_speed,
-        args.no_flutter,
+        args.flutter.flutter_speed,
+        args.flutter.no_flutter,
         d.flutter_speed,
         &d.metadata,
     )?;
