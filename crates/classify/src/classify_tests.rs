@@ -518,12 +518,12 @@ fn with_exponent_per_cycle(
     .unwrap()
 }
 
-/// The airfoil responses' threshold θ = 0.1 per cycle (freeplay-core's `ResponseOptions`).
+/// The default options, whose threshold θ = 0.1 per cycle is the airfoil responses' too
+/// (freeplay-core's `ResponseOptions` uses the default).
 fn airfoil_threshold() -> ClassifyOptions {
-    ClassifyOptions {
-        lyapunov_per_cycle: 0.1,
-        ..Default::default()
-    }
+    let opts = ClassifyOptions::default();
+    assert_eq!(opts.lyapunov_per_cycle, 0.1);
+    opts
 }
 
 #[test]
@@ -549,14 +549,11 @@ fn clearly_positive_exponent_breaks_the_tie() {
     assert!(c.reason.contains("broadband") && c.reason.contains("0-1 K"));
     // Confidence: λ's margin past 2θ, 1 − 0.2/0.49 ≈ 0.59 (the tests agree only 2:2).
     assert!((c.confidence - (1.0 - 0.2 / 0.49)).abs() < 1e-9, "{c:?}");
-    // Just above the decisive bound it still decides; the classifier's own default
-    // threshold is the airfoil one (0.1, bound 0.2), so a limit cycle's finite-time
-    // exponent (0.045 per cycle) cannot decide chaos under the defaults.
+    // Just above the decisive bound it still decides; a limit cycle's finite-time
+    // exponent (0.045 per cycle) cannot decide chaos under the defaults (bound 0.2).
     let c = with_exponent_per_cycle(&t, &y, 0.21, &opts);
     assert_eq!(c.class, Chaotic, "{}", c.reason);
-    let defaults = ClassifyOptions::default();
-    assert_eq!(defaults.lyapunov_per_cycle, opts.lyapunov_per_cycle);
-    let c = with_exponent_per_cycle(&t, &y, 0.045, &defaults);
+    let c = with_exponent_per_cycle(&t, &y, 0.045, &opts);
     assert_eq!(
         (c.class, c.quasi_periodic),
         (Periodic, true),
