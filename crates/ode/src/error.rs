@@ -52,4 +52,24 @@ pub enum OdeError {
         /// `Debug` rendering of the last region.
         region: String,
     },
+    /// The exact propagator would need more cells per output interval than it allows (a
+    /// stiff system with a long output interval).
+    #[error(
+        "output interval {output_interval} s needs {cells} cells (spectral radius bound \
+         {spectral_radius:.3e} 1/s), more than {max}: use a shorter output interval"
+    )]
+    TooManyCells {
+        /// The output interval, s.
+        output_interval: f64,
+        /// The spectral-radius bound, 1/s.
+        spectral_radius: f64,
+        /// Cells needed.
+        cells: f64,
+        /// The limit.
+        max: usize,
+    },
+    /// Tangent propagation was asked of a system whose fields jump at a band edge (the
+    /// tangent map would need a saltation matrix).
+    #[error("tangent flow needs fields continuous across the band edges")]
+    Discontinuous,
 }

@@ -43,6 +43,7 @@
 //! assert!(!peaks.is_empty() && samples == 1001);
 //! ```
 
+pub mod affine;
 pub mod control;
 pub mod deadband;
 pub mod error;
@@ -58,6 +59,7 @@ pub mod tableau;
 #[cfg(test)]
 mod solver_tests;
 
+pub use affine::{propagate, ExactFlow, ExactObserver, ExactOptions, ExactOutcome, TangentSet};
 pub use control::Options;
 pub use deadband::{Band, DeadBand};
 pub use error::OdeError;

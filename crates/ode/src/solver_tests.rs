@@ -31,7 +31,7 @@ impl Observer<2, Band> for SwitchLog {
 
 /// Dead-zone oscillator ẍ = −k_u (x − s) − c ẋ (x > s), −c ẋ (|x| ≤ s),
 /// −k_l (x + s) − c ẋ (x < −s).
-fn deadzone(k_u: f64, k_l: f64, c: f64, s: f64) -> DeadBand<2> {
+pub(crate) fn deadzone(k_u: f64, k_l: f64, c: f64, s: f64) -> DeadBand<2> {
     DeadBand {
         a: [
             Matrix2::new(0.0, 1.0, -k_l, -c),
@@ -51,7 +51,7 @@ fn deadzone(k_u: f64, k_l: f64, c: f64, s: f64) -> DeadBand<2> {
 /// Exact crossing times of the dead-zone oscillator started at x = 0 with velocity v0 > 0
 /// in the gap: gap flight with drag (τ = −ln(1 − cD/|v|)/c, |v| → |v| − cD) and damped
 /// half-oscillations in the springs (τ = π/ω_d, v → −v e^{−cπ/(2ω_d)}).
-fn exact_crossings(k_u: f64, k_l: f64, c: f64, s: f64, v0: f64, n: usize) -> Vec<f64> {
+pub(crate) fn exact_crossings(k_u: f64, k_l: f64, c: f64, s: f64, v0: f64, n: usize) -> Vec<f64> {
     let gap = |d: f64, v: f64| {
         if c == 0.0 {
             d / v
@@ -139,7 +139,7 @@ fn crossing_times_match_closed_form() {
 
 /// Harmonic oscillator ẍ = −x in all three bands (the bands only define guards), so the
 /// exact trajectory is sin t and the crossings are asin(s) etc.
-fn harmonic_bands(s: f64) -> DeadBand<2> {
+pub(crate) fn harmonic_bands(s: f64) -> DeadBand<2> {
     let a = Matrix2::new(0.0, 1.0, -1.0, 0.0);
     DeadBand {
         a: [a, a, a],

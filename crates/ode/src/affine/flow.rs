@@ -1,0 +1,329 @@
+//! [`ExactFlow`]: everything the exact propagator precomputes for one system.
+
+use nalgebra::{DMatrix, SMatrix, SVector};
+
+use super::poly::Poly;
+use super::transition::Transition;
+use crate::deadband::{Band, DeadBand};
+use crate::error::OdeError;
+
+/// Degree of the Taylor polynomials (scalar and vector) used inside one cell. With
+/// `ρ·τ ≤ 1/2` the first neglected term is below `2^{-19}/19! ≈ 1.6e-23` of the state.
+pub const TAYLOR_DEGREE: usize = 18;
+
+/// The most cells an output interval may be split into (`ρ·h/(1/2)`); a system stiffer
+/// than this for the chosen output interval is refused with [`OdeError::TooManyCells`].
+pub const MAX_CELLS: usize = 4096;
+
+/// Bound of `ρ·h_c` for the cell length `h_c`.
+const CELL_RHO: f64 = 0.5;
+
+/// One region's precomputed operators.
+#[derive(Debug, Clone)]
+pub(crate) struct RegionFlow<const N: usize> {
+    /// `A_r`.
+    pub a: Box<SMatrix<f64, N, N>>,
+    /// `b_r`.
+    pub b: SVector<f64, N>,
+    /// Transition over the output interval.
+    pub interval: Transition<N>,
+    /// Transition over one cell.
+    pub cell: Transition<N>,
+    /// `α, α̇, α̈` at the interior sub-grid points `j·h_c` (`j = 1 … m−1`, index `j − 1`) as
+    /// affine functionals `row·x₀ + constant` of the interval's start state.
+    pub grid_rows: Vec<[SVector<f64, N>; 3]>,
+    /// The constants of `grid_rows`.
+    pub grid_constants: Vec<[f64; 3]>,
+    /// `c A^k`, `k = 0 … K`.
+    pub taylor_rows: Vec<SVector<f64, N>>,
+    /// `c A^{k−1} b` (`k ≥ 1`; 0 for `k = 0`).
+    pub taylor_constants: Vec<f64>,
+    /// `tr A_r`.
+    pub trace: f64,
+}
+
+impl<const N: usize> RegionFlow<N> {
+    fn new(
+        a: &SMatrix<f64, N, N>,
+        b: &SVector<f64, N>,
+        c: &SVector<f64, N>,
+        h: f64,
+        cells: usize,
+    ) -> RegionFlow<N> {
+        let h_cell = h / cells as f64;
+        let interval = Transition::new(a, b, h);
+        let cell = Transition::new(a, b, h_cell);
+        let mut taylor_rows = Vec::with_capacity(TAYLOR_DEGREE + 1);
+        let mut taylor_constants = Vec::with_capacity(TAYLOR_DEGREE + 1);
+        let mut row = *c;
+        taylor_rows.push(row);
+        taylor_constants.push(0.0);
+        for _ in 1..=TAYLOR_DEGREE {
+            taylor_constants.push(row.dot(b));
+            row = a.transpose() * row;
+            taylor_rows.push(row);
+        }
+        // Functionals ℓ(x) = r·x + κ of the state at j·h_c, composed cell by cell:
+        // ℓ⁽ʲ⁾ = ℓ⁽ʲ⁻¹⁾ ∘ T_cell, i.e. r ← Φᵀr, κ ← r·Γ + κ.
+        let mut rows = [taylor_rows[0], taylor_rows[1], taylor_rows[2]];
+        let mut constants = [0.0, taylor_constants[1], taylor_constants[2]];
+        let mut grid_rows = Vec::with_capacity(cells.saturating_sub(1));
+        let mut grid_constants = Vec::with_capacity(cells.saturating_sub(1));
+        for _ in 1..cells {
+            for i in 0..3 {
+                constants[i] += rows[i].dot(&cell.gamma);
+                rows[i] = cell.phi.transpose() * rows[i];
+            }
+            grid_rows.push(rows);
+            grid_constants.push(constants);
+        }
+        RegionFlow {
+            a: Box::new(*a),
+            b: *b,
+            interval,
+            cell,
+            grid_rows,
+            grid_constants,
+            taylor_rows,
+            taylor_constants,
+            trace: a.trace(),
+        }
+    }
+}
+
+/// The exact propagator of a dead-band piecewise-affine system for one output interval:
+/// see the [module docs](super).
+#[derive(Debug, Clone)]
+pub struct ExactFlow<const N: usize> {
+    pub(crate) regions: [RegionFlow<N>; 3],
+    pub(crate) lower: f64,
+    pub(crate) upper: f64,
+    pub(crate) h: f64,
+    pub(crate) h_cell: f64,
+    pub(crate) cells: usize,
+    pub(crate) rho: f64,
+    pub(crate) continuous: bool,
+}
+
+/// `‖A^16‖₁^{1/16}`, an upper bound of the spectral radius (Gelfand), by four squarings of
+/// `A/‖A‖₁`.
+fn spectral_radius_bound<const N: usize>(a: &SMatrix<f64, N, N>) -> f64 {
+    let norm1 = |m: &DMatrix<f64>| {
+        m.column_iter()
+            .map(|col| col.iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    let mut m = DMatrix::from_iterator(N, N, a.iter().copied());
+    let scale = norm1(&m);
+    if scale == 0.0 {
+        return 0.0;
+    }
+    m /= scale;
+    for _ in 0..4 {
+        m = &m * &m;
+    }
+    scale * norm1(&m).powf(1.0 / 16.0)
+}
+
+/// Whether the fields of `from` and `to` agree on the surface `c·x = edge`:
+/// `A_to − A_from = d cᵀ` and `b_to − b_from = −d·edge` (to `1e-10` relative).
+fn continuous_across<const N: usize>(
+    a_from: &SMatrix<f64, N, N>,
+    b_from: &SVector<f64, N>,
+    a_to: &SMatrix<f64, N, N>,
+    b_to: &SVector<f64, N>,
+    c: &SVector<f64, N>,
+    edge: f64,
+) -> bool {
+    let da = a_to - a_from;
+    let db = b_to - b_from;
+    let cc = c.dot(c);
+    if cc == 0.0 {
+        return da.amax() == 0.0 && db.amax() == 0.0;
+    }
+    let d = da * c / cc;
+    let residual_a = (da - d * c.transpose()).amax();
+    let residual_b = (db + d * edge).amax();
+    let scale = a_from.amax().max(a_to.amax()).max(f64::MIN_POSITIVE);
+    residual_a <= 1e-10 * scale
+        && residual_b <= 1e-10 * (db.amax() + (d * edge).amax()).max(f64::MIN_POSITIVE)
+}
+
+impl<const N: usize> ExactFlow<N> {
+    /// Precompute the propagator of `system` for samples every `output_interval` seconds.
+    pub fn new(system: &DeadBand<N>, output_interval: f64) -> Result<ExactFlow<N>, OdeError> {
+        if !(output_interval.is_finite() && output_interval > 0.0) {
+            return Err(OdeError::InvalidOptions(
+                "output interval must be a finite number > 0",
+            ));
+        }
+        if !(system.s.is_finite() && system.s >= 0.0) {
+            return Err(OdeError::InvalidOptions(
+                "dead-band half-width must be finite and >= 0",
+            ));
+        }
+        let finite = system.a.iter().all(|m| m.iter().all(|v| v.is_finite()))
+            && system.b.iter().all(|v| v.iter().all(|x| x.is_finite()))
+            && system.c.iter().all(|v| v.is_finite());
+        if !finite {
+            return Err(OdeError::NonFinite { t: 0.0 });
+        }
+        let rho = system
+            .a
+            .iter()
+            .map(spectral_radius_bound)
+            .fold(0.0, f64::max);
+        let needed = (output_interval * rho / CELL_RHO).ceil().max(1.0);
+        if needed > MAX_CELLS as f64 {
+            return Err(OdeError::TooManyCells {
+                output_interval,
+                spectral_radius: rho,
+                cells: needed,
+                max: MAX_CELLS,
+            });
+        }
+        let cells = needed as usize;
+        let region = |i: usize| {
+            RegionFlow::new(
+                &system.a[i],
+                &system.b[i],
+                &system.c,
+                output_interval,
+                cells,
+            )
+        };
+        let (lower, upper) = (-system.s, system.s);
+        let continuous = continuous_across(
+            &system.a[1],
+            &system.b[1],
+            &system.a[2],
+            &system.b[2],
+            &system.c,
+            upper,
+        ) && continuous_across(
+            &system.a[1],
+            &system.b[1],
+            &system.a[0],
+            &system.b[0],
+            &system.c,
+            lower,
+        );
+        Ok(ExactFlow {
+            regions: [region(0), region(1), region(2)],
+            lower,
+            upper,
+            h: output_interval,
+            h_cell: output_interval / cells as f64,
+            cells,
+            rho,
+            continuous,
+        })
+    }
+
+    /// The output interval, s.
+    pub fn output_interval(&self) -> f64 {
+        self.h
+    }
+
+    /// Cells per output interval.
+    pub fn cells(&self) -> usize {
+        self.cells
+    }
+
+    /// The spectral-radius bound `ρ` (1/s) that set the cell length.
+    pub fn spectral_radius_bound(&self) -> f64 {
+        self.rho
+    }
+
+    /// Whether the regions' fields agree on the band edges (the tangent map then needs no
+    /// saltation: see the [module docs](super)).
+    pub fn is_continuous(&self) -> bool {
+        self.continuous
+    }
+
+    /// The band of `α` (edges belong to the gap).
+    pub fn band_of(&self, alpha: f64) -> Band {
+        if alpha > self.upper {
+            Band::Upper
+        } else if alpha < self.lower {
+            Band::Lower
+        } else {
+            Band::Gap
+        }
+    }
+
+    /// The switching output `α = c·x`.
+    pub fn alpha(&self, x: &SVector<f64, N>) -> f64 {
+        self.regions[1].taylor_rows[0].dot(x)
+    }
+
+    pub(crate) fn region(&self, band: Band) -> &RegionFlow<N> {
+        &self.regions[index(band)]
+    }
+
+    /// `[α, α̇, α̈]` at `x` under `band`'s field.
+    #[inline]
+    pub(crate) fn values(&self, band: Band, x: &SVector<f64, N>) -> [f64; 3] {
+        let r = self.region(band);
+        [
+            r.taylor_rows[0].dot(x),
+            r.taylor_rows[1].dot(x) + r.taylor_constants[1],
+            r.taylor_rows[2].dot(x) + r.taylor_constants[2],
+        ]
+    }
+
+    /// `[α, α̇, α̈]` at the interior grid point `j` (1 … m−1) of an interval that starts at
+    /// `x0` in `band`.
+    #[inline]
+    pub(crate) fn grid_values(&self, band: Band, j: usize, x0: &SVector<f64, N>) -> [f64; 3] {
+        let r = self.region(band);
+        let rows = &r.grid_rows[j - 1];
+        let k = &r.grid_constants[j - 1];
+        [
+            rows[0].dot(x0) + k[0],
+            rows[1].dot(x0) + k[1],
+            rows[2].dot(x0) + k[2],
+        ]
+    }
+
+    /// The Taylor polynomial of `α(τ)` about `x` under `band`'s field.
+    pub(crate) fn poly(&self, band: Band, x: &SVector<f64, N>) -> Poly {
+        let r = self.region(band);
+        let mut a = [0.0; TAYLOR_DEGREE + 1];
+        let mut factorial = 1.0;
+        for (k, (coefficient, (row, constant))) in a
+            .iter_mut()
+            .zip(r.taylor_rows.iter().zip(&r.taylor_constants))
+            .enumerate()
+        {
+            if k > 0 {
+                factorial *= k as f64;
+            }
+            *coefficient = (row.dot(x) + constant) / factorial;
+        }
+        Poly { a }
+    }
+
+    /// Taylor degree that makes `(ρτ)^K/K!` negligible (`< 1e-20`), at most
+    /// [`TAYLOR_DEGREE`].
+    pub(crate) fn degree_for(&self, tau: f64) -> usize {
+        let z = self.rho * tau.abs();
+        let mut term = 1.0;
+        for k in 1..=TAYLOR_DEGREE {
+            term *= z / k as f64;
+            if term < 1e-20 && k >= 2 {
+                return k;
+            }
+        }
+        TAYLOR_DEGREE
+    }
+}
+
+/// `[Lower, Gap, Upper]` index of a band.
+pub(crate) fn index(band: Band) -> usize {
+    match band {
+        Band::Lower => 0,
+        Band::Gap => 1,
+        Band::Upper => 2,
+    }
+}
