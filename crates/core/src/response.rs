@@ -9,7 +9,8 @@ use freeplay_classify::{
 
 use crate::error::ModelError;
 use crate::simulate::{
-    simulate, AeroFlow, PoincarePoint, Simulation, SimulationError, SimulationOptions, Stop,
+    simulate, simulate_with_tangents, AeroFlow, Integrator, PoincarePoint, Simulation,
+    SimulationError, SimulationOptions, Stop, TangentRequest,
 };
 use crate::statespace::StateSpace;
 use crate::Airfoil;
@@ -27,6 +28,8 @@ pub struct ResponseOptions {
     pub rtol: f64,
     /// Output sample interval, s.
     pub output_interval: f64,
+    /// The integrator (`rtol` applies to [`Integrator::Verner`] only).
+    pub integrator: Integrator,
     /// Classifier settings (its `transient_time` is set from `transient`).
     pub classify: ClassifyOptions,
     /// Largest Lyapunov exponent for responses the Poincaré section leaves undecided (no
@@ -34,7 +37,10 @@ pub struct ResponseOptions {
     pub lyapunov: Option<LyapunovSettings>,
 }
 
-/// Settings of the two-trajectory Benettin estimate started from the end of the run.
+/// Settings of the largest Lyapunov exponent. With [`Integrator::Exact`] it comes from the
+/// tangent flow along the record itself, measured from the end of the transient to the end
+/// (these settings are then unused); with [`Integrator::Verner`] from the two-trajectory
+/// Benettin estimate started from the end of the run, with these settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LyapunovSettings {
     /// Measured time, s.
@@ -65,6 +71,7 @@ impl Default for ResponseOptions {
             divergence_ratio: 100.0,
             rtol: 1e-8,
             output_interval: 1e-4,
+            integrator: Integrator::Exact,
             // Its Lyapunov threshold, 0.1 per cycle, sits above a 1-s Benettin estimate's
             // finite-time bias on a known limit cycle (0.045 per cycle) and below the
             // seed's chaos (≈ 0.5 per cycle): `rigid_ka2400_lco_at_180` checks both.
@@ -137,6 +144,10 @@ pub struct Response {
     pub poincare: Vec<f64>,
     /// The classifier's full result, when it ran.
     pub classification: Option<Classification>,
+    /// Where the classifier's Lyapunov exponent came from: `"tangent_flow"` (the exact
+    /// propagator's linearisation) or `"two_trajectories"` (Benettin with a companion
+    /// trajectory); `None` when none was computed.
+    pub lyapunov_source: Option<&'static str>,
     /// Why the class is what it is, or why there is none.
     pub note: String,
 }
@@ -188,6 +199,7 @@ pub fn respond_from(
     )?;
     sim_options.rtol = options.rtol;
     sim_options.output_interval = options.output_interval;
+    sim_options.integrator = options.integrator;
     let simulation = simulate(ss, x0, &sim_options)?;
     let after: Vec<_> = simulation
         .samples
@@ -215,6 +227,7 @@ pub fn respond_from(
             frequency_hz: None,
             poincare,
             classification: None,
+            lyapunov_source: None,
             note: format!(
                 "|α| exceeded {}·s at t = {:.4} s",
                 options.divergence_ratio, simulation.final_time
@@ -263,25 +276,15 @@ pub fn respond_from(
     let mut result = run_classifier(None);
     let undecided = matches!(&result, Ok(c) if c.period.is_none()
         && matches!(c.class, ResponseClass::Periodic | ResponseClass::Chaotic));
+    let mut lyapunov_source = None;
     if let (true, Some(settings)) = (undecided, &options.lyapunov) {
-        let state: Vec<f64> = simulation.final_state.iter().copied().collect();
-        let norm = simulation.final_state.norm();
-        let mut flow = AeroFlow {
-            state_space: ss,
-            rtol: options.rtol,
-            atol: 1e-10 * norm,
+        let exponent = match options.integrator {
+            Integrator::Exact => tangent_exponent(ss, x0, &sim_options, options.transient),
+            Integrator::Verner => two_trajectory_exponent(ss, &simulation, settings, options.rtol),
         };
-        let lyapunov_options = FlowLyapunovOptions {
-            dt: settings.renorm_interval,
-            transient: 0.0,
-            duration: settings.duration,
-            renorm_interval: settings.renorm_interval,
-            d0: settings.separation_ratio * norm,
-        };
-        if let Ok(estimate) = largest_lyapunov_flow(&mut flow, &state, &lyapunov_options) {
-            if estimate.exponent.is_finite() {
-                result = run_classifier(Some(estimate.exponent));
-            }
+        if let Some((exponent, source)) = exponent {
+            result = run_classifier(Some(exponent));
+            lyapunov_source = Some(source);
         }
     }
     let (class, period, frequency_hz, classification, note) = match result {
@@ -328,12 +331,55 @@ pub fn respond_from(
         reference,
         class,
         period,
+        lyapunov_source,
         pitch_amplitude_ratio,
         frequency_hz,
         poincare,
         classification,
         note,
     })
+}
+
+/// The largest Lyapunov exponent from the tangent flow of the exact propagator along the
+/// same record, measured after the transient.
+fn tangent_exponent(
+    ss: &StateSpace,
+    x0: &nalgebra::DVector<f64>,
+    options: &SimulationOptions,
+    transient: f64,
+) -> Option<(f64, &'static str)> {
+    let (_, lyapunov) =
+        simulate_with_tangents(ss, x0, options, TangentRequest::Largest, transient).ok()?;
+    let exponent = *lyapunov?.exponents.first()?;
+    exponent.is_finite().then_some((exponent, "tangent_flow"))
+}
+
+/// The two-trajectory Benettin estimate from the end of the run (the Verner path).
+fn two_trajectory_exponent(
+    ss: &StateSpace,
+    simulation: &Simulation,
+    settings: &LyapunovSettings,
+    rtol: f64,
+) -> Option<(f64, &'static str)> {
+    let state: Vec<f64> = simulation.final_state.iter().copied().collect();
+    let norm = simulation.final_state.norm();
+    let mut flow = AeroFlow {
+        state_space: ss,
+        rtol,
+        atol: 1e-10 * norm,
+    };
+    let lyapunov_options = FlowLyapunovOptions {
+        dt: settings.renorm_interval,
+        transient: 0.0,
+        duration: settings.duration,
+        renorm_interval: settings.renorm_interval,
+        d0: settings.separation_ratio * norm,
+    };
+    let estimate = largest_lyapunov_flow(&mut flow, &state, &lyapunov_options).ok()?;
+    estimate
+        .exponent
+        .is_finite()
+        .then_some((estimate.exponent, "two_trajectories"))
 }
 
 #[cfg(test)]
@@ -373,7 +419,9 @@ mod tests {
     /// equal to 1e-6), and its largest Lyapunov exponent is near zero (a limit cycle's
     /// largest exponent is the neutral phase direction): the 1-s Benettin estimate gives
     /// 6.7 1/s = 0.045 per cycle, against 0.47 per cycle for the chaotic case below; we
-    /// require < 0.1 per cycle, the chaos threshold the airfoil responses use.
+    /// require < 0.1 per cycle, the chaos threshold the airfoil responses use. The tangent
+    /// flow over the default record's last second has no finite-separation bias: required
+    /// within 0.03 per cycle of zero.
     #[test]
     fn rigid_ka2400_lco_at_180() {
         let airfoil = seed("rigid", 2400);
@@ -390,6 +438,22 @@ mod tests {
         let f = two.frequency_hz.unwrap();
         let lambda = exponent(&ss, &two.simulation.final_state, 5e-3, 1e-7);
         assert!(lambda.abs() / f < 0.1, "λ = {lambda}, f = {f}");
+        // The tangent flow on the default record (after the 1-s transient): the neutral phase
+        // direction, 0 within 0.03 per cycle.
+        let x0 = ss.initial_state(&airfoil, 2.0 * ss.gap).unwrap();
+        let sim_options =
+            crate::simulate::SimulationOptions::new(options.duration, 100.0 * ss.gap).unwrap();
+        let (_, l) = crate::simulate::simulate_with_tangents(
+            &ss,
+            &x0,
+            &sim_options,
+            crate::simulate::TangentRequest::Largest,
+            options.transient,
+        )
+        .unwrap();
+        let tangent = l.unwrap().exponents[0];
+        eprintln!("LCO 180 m/s: tangent flow λ₁ = {tangent:.4} 1/s = {:.5} per cycle; Benettin {lambda:.3} 1/s", tangent / f);
+        assert!(tangent.abs() / f < 0.03, "λ = {tangent}, f = {f}");
     }
 
     /// The same two cases with the default 2-s record (1-s transient): 205 m/s is chaotic,
@@ -416,9 +480,8 @@ mod tests {
     }
 
     /// The seed's Figs. 16–17 (rigid, K_α = 800, α₀/s = 1): periodic (period 2) at 200 m/s,
-    /// chaotic at 205 m/s with a positive largest exponent that does not depend on the
-    /// Benettin settings: halving the renormalisation interval or the separation changes it
-    /// by less than 15 % (the estimate over 1 s has a statistical spread of ~10 %).
+    /// chaotic at 205 m/s with a positive largest exponent, from the tangent flow, above 0.1
+    /// per cycle, on a 3-s record.
     #[test]
     fn rigid_ka800_periodic_then_chaotic() {
         let airfoil = seed("rigid", 800);
@@ -434,15 +497,61 @@ mod tests {
         let c = respond(&airfoil, &ss, 1.0, &options).unwrap();
         assert_eq!(c.class, Some(ResponseClass::Chaotic), "{}", c.note);
         let lambda = c.classification.as_ref().unwrap().largest_lyapunov.unwrap();
+        assert_eq!(c.lyapunov_source, Some("tangent_flow"));
         assert!(lambda / c.frequency_hz.unwrap() > 0.1, "λ = {lambda}");
-        let x = &c.simulation.final_state;
-        for (renorm, separation) in [(2.5e-3, 1e-7), (5e-3, 5e-8)] {
-            let other = exponent(&ss, x, renorm, separation);
-            assert!(
-                (other - lambda).abs() < 0.15 * lambda,
-                "{other} vs {lambda}"
-            );
+    }
+
+    /// The tangent-flow exponent (exact linearisation along the orbit) against the
+    /// two-trajectory Benettin estimate on the same 1-s windows of the chaotic seed case
+    /// (rigid, K_α = 800, α₀/s = 1, 205 m/s), started from successive states of the orbit.
+    /// The Benettin estimate scatters with its own settings (renormalisation 5 / 2.5 ms,
+    /// separation 1e-7 / 5e-8 of the state and the integrator's rtol: 45.0–55.4 1/s from the
+    /// end of a 3-s record) and both scatter from window to window (a chaotic orbit's local
+    /// stretching varies: the tangent flow reads 49–60 1/s, Benettin 34–61 1/s). Required: on
+    /// the first window the tangent-flow value lies within the Benettin settings' range
+    /// widened by 15 % (measured 52.6 against 47.3–47.5), and the means over four windows
+    /// agree within 15 % (measured 53.5 and 49.0: 9 %).
+    #[test]
+    fn tangent_flow_exponent_agrees_with_two_trajectories() {
+        use crate::simulate::{simulate_with_tangents, SimulationOptions, TangentRequest};
+        let airfoil = seed("rigid", 800);
+        let ss = at(&airfoil, 205.0);
+        let options = ResponseOptions::default();
+        let c = respond(&airfoil, &ss, 1.0, &options).unwrap();
+        let mut x = c.simulation.final_state.clone();
+        let bound = 1e3 * ss.gap;
+        let first: Vec<f64> = [(5e-3, 1e-7), (2.5e-3, 1e-7), (5e-3, 5e-8)]
+            .iter()
+            .map(|&(renorm, separation)| exponent(&ss, &x, renorm, separation))
+            .collect();
+        let (mut tangent, mut two) = (Vec::new(), Vec::new());
+        for _ in 0..4 {
+            let sim_options = SimulationOptions::new(1.0, bound).unwrap();
+            let (sim, l) =
+                simulate_with_tangents(&ss, &x, &sim_options, TangentRequest::Largest, 0.0)
+                    .unwrap();
+            tangent.push(l.unwrap().exponents[0]);
+            two.push(exponent(&ss, &x, 5e-3, 1e-7));
+            x = sim.final_state;
         }
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let (mean_t, mean_b) = (mean(&tangent), mean(&two));
+        eprintln!(
+            "205 m/s, 1-s windows: tangent flow {tangent:.2?} 1/s, two trajectories {two:.2?} 1/s \
+             (means {mean_t:.2}, {mean_b:.2}); first window, Benettin settings {first:.2?}"
+        );
+        let lo = first.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = first.iter().copied().fold(0.0, f64::max);
+        assert!(
+            tangent[0] > 0.85 * lo && tangent[0] < 1.15 * hi,
+            "{} vs {first:?}",
+            tangent[0]
+        );
+        assert!(
+            (mean_t - mean_b).abs() < 0.15 * mean_b,
+            "{mean_t} vs {mean_b}"
+        );
+        assert!(tangent.iter().all(|l| *l > 0.0));
     }
 
     /// Modal convergence of a nonlinear response (flexible, K_α = 2400, 160 m/s,

@@ -1,5 +1,13 @@
-//! Time-domain response of the piecewise-linear aeroelastic system with the Verner 6(5)
-//! integrator of `freeplay-ode` and exact switching at α = ±s.
+//! Time-domain response of the piecewise-linear aeroelastic system with switching at
+//! α = ±s, by one of two integrators of `freeplay-ode`:
+//!
+//! * [`Integrator::Exact`] (the default): the closed-form flow of each affine region,
+//!   `x(t + h) = Φ_r(h)x(t) + Γ_r(h)` from the exponential of the augmented matrix, with
+//!   crossings and extrema located to round-off on the flow itself
+//!   ([`freeplay_ode::affine`]). No step-size control and no tolerance: one output sample
+//!   is one matrix–vector product, whatever the stiffness of the model.
+//! * [`Integrator::Verner`]: the adaptive Verner 6(5) pair with dense output and exact
+//!   switching, for comparison (and for vector fields that are not piecewise affine).
 //!
 //! The state-space system of [`StateSpace`] is copied onto fixed-size stack matrices
 //! (`SMatrix<f64, N, N>`, `N` the next size of a fixed ladder ≥ the state size, padded with
@@ -9,8 +17,8 @@ use nalgebra::{DVector, SMatrix, SVector};
 use thiserror::Error;
 
 use freeplay_ode::{
-    integrate, Band, BoundGuard, DeadBand, Direction, Event, EventDetector, Linear, OdeError,
-    Options, Sampler, Stats, StopReason,
+    integrate, propagate, Band, BoundGuard, DeadBand, Direction, Event, EventDetector, ExactFlow,
+    ExactObserver, ExactOptions, Linear, OdeError, Options, Sampler, Stats, StopReason, TangentSet,
 };
 
 use crate::statespace::StateSpace;
@@ -29,6 +37,29 @@ pub struct SimulationOptions {
     pub atol_ratio: f64,
     /// Divergence bound on |α| (rad): the run stops as divergent beyond it.
     pub divergence_bound: f64,
+    /// The integrator (`rtol` and `atol_ratio` apply to [`Integrator::Verner`] only).
+    pub integrator: Integrator,
+}
+
+/// Which integrator [`simulate`] uses.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Integrator {
+    /// The exact piecewise-affine flow (closed form per region, crossings to round-off).
+    #[default]
+    Exact,
+    /// Adaptive Verner 6(5) with dense output and exact switching.
+    Verner,
+}
+
+impl Integrator {
+    /// The name used in model, spec and command-line options.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Exact => "exact",
+            Integrator::Verner => "verner",
+        }
+    }
 }
 
 impl SimulationOptions {
@@ -41,6 +72,7 @@ impl SimulationOptions {
             rtol: 1e-8,
             atol_ratio: 1e-10,
             divergence_bound: bound,
+            integrator: Integrator::Exact,
         };
         o.validate()?;
         Ok(o)
@@ -167,14 +199,65 @@ macro_rules! with_state_size {
     }};
 }
 
-/// Integrate `ss` from `x0` over `options.duration`.
+/// Integrate `ss` from `x0` over `options.duration` with `options.integrator`.
 pub fn simulate(
     ss: &StateSpace,
     x0: &DVector<f64>,
     options: &SimulationOptions,
 ) -> Result<Simulation, SimulationError> {
     options.validate()?;
-    with_state_size!(ss.size(), run(ss, x0, options))
+    match options.integrator {
+        Integrator::Exact => with_state_size!(ss.size(), run_exact_only(ss, x0, options)),
+        Integrator::Verner => with_state_size!(ss.size(), run(ss, x0, options)),
+    }
+}
+
+/// Lyapunov exponents of the response from the tangent flow of the exact propagator.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TangentLyapunov {
+    /// Exponents, 1/s, the largest first (one, or the whole spectrum).
+    pub exponents: Vec<f64>,
+    /// Measured time, s.
+    pub measured_time: f64,
+    /// The time average of `tr A` along the orbit, 1/s (the sum of the whole spectrum).
+    pub mean_trace: f64,
+}
+
+/// How many Lyapunov exponents [`simulate_with_tangents`] measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TangentRequest {
+    /// None.
+    None,
+    /// The largest (one tangent vector).
+    Largest,
+    /// All of them (one tangent vector per state, re-orthonormalised every sample).
+    Spectrum,
+}
+
+/// [`simulate`] with the exact propagator, carrying tangent vectors along the trajectory
+/// and measuring their growth from `measure_from` (s) to the end: the largest Lyapunov
+/// exponent or the whole spectrum. The tangent map is the product of the regions'
+/// transition matrices split at the crossing times: the freeplay moment `K_α(α ∓ s)` is
+/// continuous across α = ±s, so the variational equation has no jump there (the saltation
+/// matrix is the identity; see [`freeplay_ode::affine`]).
+pub fn simulate_with_tangents(
+    ss: &StateSpace,
+    x0: &DVector<f64>,
+    options: &SimulationOptions,
+    request: TangentRequest,
+    measure_from: f64,
+) -> Result<(Simulation, Option<TangentLyapunov>), SimulationError> {
+    options.validate()?;
+    if !(measure_from.is_finite() && measure_from >= 0.0 && measure_from < options.duration) {
+        return Err(SimulationError::Option {
+            field: "measure_from",
+            problem: format!("must be in [0, duration), got {measure_from}"),
+        });
+    }
+    with_state_size!(
+        ss.size(),
+        run_exact(ss, x0, options, (request, measure_from))
+    )
 }
 
 /// Advance `state` (length `ss.size()`) by `duration` seconds without output, with
@@ -336,6 +419,100 @@ fn run<const N: usize>(
     })
 }
 
+/// Collects samples and Poincaré points from the exact propagator.
+struct ExactRecorder<'a, const N: usize> {
+    rows: [SVector<f64, N>; 5],
+    samples: &'a mut Vec<Sample>,
+    poincare: &'a mut Vec<PoincarePoint>,
+}
+
+impl<const N: usize> ExactObserver<N> for ExactRecorder<'_, N> {
+    fn sample(&mut self, t: f64, x: &SVector<f64, N>) {
+        let r = &self.rows;
+        self.samples.push(Sample {
+            t,
+            alpha: r[0].dot(x),
+            alpha_dot: r[1].dot(x),
+            h: r[2].dot(x),
+            h_dot: r[3].dot(x),
+            w_le: r[4].dot(x),
+        });
+    }
+
+    fn extremum(&mut self, t: f64, alpha: f64, maximum: bool) {
+        self.poincare.push(PoincarePoint { t, alpha, maximum });
+    }
+}
+
+fn run_exact_only<const N: usize>(
+    ss: &StateSpace,
+    x0: &DVector<f64>,
+    options: &SimulationOptions,
+) -> Result<Simulation, SimulationError> {
+    run_exact::<N>(ss, x0, options, (TangentRequest::None, 0.0)).map(|(sim, _)| sim)
+}
+
+fn run_exact<const N: usize>(
+    ss: &StateSpace,
+    x0: &DVector<f64>,
+    options: &SimulationOptions,
+    (request, measure_from): (TangentRequest, f64),
+) -> Result<(Simulation, Option<TangentLyapunov>), SimulationError> {
+    let n = ss.size();
+    let system = dead_band::<N>(ss);
+    let flow = ExactFlow::new(&system, options.output_interval)?;
+    let start = padded_vector::<N>(x0);
+    let rows = [
+        padded_vector::<N>(&ss.outputs.alpha),
+        padded_vector::<N>(&ss.outputs.alpha_dot),
+        padded_vector::<N>(&ss.outputs.h),
+        padded_vector::<N>(&ss.outputs.h_dot),
+        padded_vector::<N>(&ss.outputs.w_le),
+    ];
+    let mut samples = Vec::with_capacity((options.duration / options.output_interval) as usize + 2);
+    let mut poincare = Vec::new();
+    let mut tangents = match request {
+        TangentRequest::None => TangentSet::none(),
+        TangentRequest::Largest => TangentSet::largest(n, measure_from),
+        TangentRequest::Spectrum => TangentSet::spectrum(n, measure_from),
+    };
+    let outcome = {
+        let mut recorder = ExactRecorder {
+            rows,
+            samples: &mut samples,
+            poincare: &mut poincare,
+        };
+        propagate(
+            &flow,
+            &start,
+            &ExactOptions {
+                duration: options.duration,
+                bound: Some(options.divergence_bound),
+            },
+            &mut recorder,
+            &mut tangents,
+        )?
+    };
+    let lyapunov =
+        (!tangents.is_empty() && tangents.measured_time() > 0.0).then(|| TangentLyapunov {
+            exponents: tangents.exponents(),
+            measured_time: tangents.measured_time(),
+            mean_trace: outcome.mean_trace(&flow),
+        });
+    let simulation = Simulation {
+        stop: match outcome.reason {
+            StopReason::End => Stop::End,
+            StopReason::Bound => Stop::Divergent,
+        },
+        final_time: outcome.t,
+        samples,
+        poincare,
+        stats: outcome.stats,
+        final_state: DVector::from_iterator(n, outcome.x.iter().take(n).copied()),
+    };
+    Ok((simulation, lyapunov))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -398,7 +575,8 @@ mod tests {
 
     /// At U = 0 with zero damping the freeplay system's energy (kinetic + strain of the
     /// nominal structure + freeplay potential ½K_α(|α| − s)² outside the gap) is conserved
-    /// to 1e-8 relative over 1000 cycles of the lowest mode.
+    /// over 1000 cycles of the lowest mode: to 1e-8 relative by Verner at rtol 1e-11, to
+    /// 1e-10 by the exact flow (round-off only).
     #[test]
     fn energy_is_conserved_in_vacuo() {
         let text = std::fs::read_to_string(format!(
@@ -427,15 +605,28 @@ mod tests {
         };
         let f_low = airfoil.basis.linear_frequencies(st).unwrap()[0] / std::f64::consts::TAU;
         let duration = 1000.0 / f_low;
-        let mut options = SimulationOptions::new(duration, 1.0).unwrap();
-        options.rtol = 1e-11;
-        options.atol_ratio = 1e-13;
-        options.output_interval = duration / 10.0;
-        let sim = simulate(&ss, &x0, &options).unwrap();
         let e0 = energy(&x0);
-        let e1 = energy(&sim.final_state);
-        assert!(sim.stats.switches > 1000, "{}", sim.stats.switches);
-        assert!(((e1 - e0) / e0).abs() < 1e-8, "drift {}", (e1 - e0) / e0);
+        for (integrator, tolerance) in [(Integrator::Verner, 1e-8), (Integrator::Exact, 1e-10)] {
+            let mut options = SimulationOptions::new(duration, 1.0).unwrap();
+            options.rtol = 1e-11;
+            options.atol_ratio = 1e-13;
+            options.output_interval = duration / 10.0;
+            options.integrator = integrator;
+            let sim = simulate(&ss, &x0, &options).unwrap();
+            let e1 = energy(&sim.final_state);
+            eprintln!(
+                "{integrator:?}: energy drift {:.2e} over 1000 cycles, {} switches, {:?}",
+                (e1 - e0) / e0,
+                sim.stats.switches,
+                sim.stats
+            );
+            assert!(sim.stats.switches > 1000, "{}", sim.stats.switches);
+            assert!(
+                ((e1 - e0) / e0).abs() < tolerance,
+                "drift {}",
+                (e1 - e0) / e0
+            );
+        }
     }
 
     /// PHYSICS.md: above some speed the gap is statically unstable and the rigid section
@@ -573,3 +764,7 @@ mod validation {
         );
     }
 }
+
+#[cfg(test)]
+#[path = "simulate_exact_tests.rs"]
+mod exact_tests;

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use freeplay_classify::ClassifyOptions;
 use freeplay_core::response::{LyapunovSettings, ResponseOptions};
+use freeplay_core::simulate::Integrator;
 use freeplay_core::{Airfoil, ModelSpec};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -164,7 +165,10 @@ impl Grid {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct IntegratorSpec {
-    /// Relative tolerance.
+    /// `"exact"` (the closed-form piecewise-affine flow, the default) or `"verner"`
+    /// (adaptive Verner 6(5), for comparison).
+    pub method: Integrator,
+    /// Relative tolerance (Verner only).
     pub rtol: f64,
     /// Output sample interval, s.
     pub output_interval: f64,
@@ -176,6 +180,7 @@ impl Default for IntegratorSpec {
     fn default() -> Self {
         let d = ResponseOptions::default();
         IntegratorSpec {
+            method: d.integrator,
             rtol: d.rtol,
             output_interval: d.output_interval,
             divergence_ratio: d.divergence_ratio,
@@ -183,9 +188,10 @@ impl Default for IntegratorSpec {
     }
 }
 
-/// The largest Lyapunov exponent (two-trajectory Benettin estimate from the end of the run)
-/// computed for responses the Poincaré section leaves undecided; defaults are
-/// [`LyapunovSettings::default`]'s. `"enabled": false` never computes it (faster, but
+/// The largest Lyapunov exponent computed for responses the Poincaré section leaves
+/// undecided: from the tangent flow along the record after the transient with the exact
+/// integrator, or the two-trajectory Benettin estimate from the end of the run (these
+/// settings; defaults are [`LyapunovSettings::default`]'s) with Verner. `"enabled": false` never computes it (faster, but
 /// chaos is then recognised from the spectrum and the 0–1 test only).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -449,6 +455,7 @@ fn response_options(spec: &SweepSpec, classify: ClassifyOptions) -> ResponseOpti
     options.divergence_ratio = spec.integrator.divergence_ratio;
     options.rtol = spec.integrator.rtol;
     options.output_interval = spec.integrator.output_interval;
+    options.integrator = spec.integrator.method;
     options.classify = classify;
     let l = &spec.lyapunov;
     options.lyapunov = l.enabled.then_some(LyapunovSettings {

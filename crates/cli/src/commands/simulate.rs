@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use freeplay_core::response::{respond, ResponseOptions};
-use freeplay_core::simulate::Stop;
+use freeplay_core::simulate::{simulate_with_tangents, Integrator, Stop, TangentRequest};
 use freeplay_core::statespace::StateSpace;
 use freeplay_core::Airfoil;
 use serde_json::json;
@@ -36,10 +36,36 @@ pub struct Args {
     /// Keep every structural DOF (no modal truncation) instead of the fictitious-mass modes.
     #[arg(long)]
     pub full_order: bool,
+    /// The integrator: `exact` (closed-form piecewise-affine flow) or `verner` (adaptive
+    /// Verner 6(5), rtol 1e-8).
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Exact)]
+    pub integrator: IntegratorArg,
+    /// Also compute the whole Lyapunov spectrum from the tangent flow after the transient
+    /// (one tangent vector per state; exact integrator only).
+    #[arg(long)]
+    pub lyapunov_spectrum: bool,
     /// Write the time history (t, alpha, alpha_dot, h, h_dot, w_le; SI units, radians) as
     /// Parquet, with the run's parameters as key–value metadata.
     #[arg(long)]
     pub output: Option<PathBuf>,
+}
+
+/// `--integrator` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum IntegratorArg {
+    /// Closed-form piecewise-affine flow.
+    Exact,
+    /// Adaptive Verner 6(5).
+    Verner,
+}
+
+impl From<IntegratorArg> for Integrator {
+    fn from(a: IntegratorArg) -> Integrator {
+        match a {
+            IntegratorArg::Exact => Integrator::Exact,
+            IntegratorArg::Verner => Integrator::Verner,
+        }
+    }
 }
 
 /// Simulate from the seed's initial condition and report the response.
@@ -70,12 +96,34 @@ pub fn run(args: &Args) -> Result<()> {
     let gap = spec.gap_rad();
     let rfa = airfoil.fit_rfa(airfoil.mach_at(args.velocity))?;
     let ss = StateSpace::new(&airfoil, &rfa, args.velocity, gap)?;
+    if args.lyapunov_spectrum && args.integrator != IntegratorArg::Exact {
+        return Err(InputError("--lyapunov-spectrum needs --integrator exact".into()).into());
+    }
     let options = ResponseOptions {
         duration: args.duration,
         transient: args.transient,
+        integrator: args.integrator.into(),
         ..ResponseOptions::default()
     };
     let response = respond(&airfoil, &ss, args.a0_ratio, &options)?;
+    let spectrum = if args.lyapunov_spectrum {
+        let x0 = ss.initial_state(&airfoil, args.a0_ratio * response.reference)?;
+        let mut sim_options = freeplay_core::simulate::SimulationOptions::new(
+            args.duration,
+            options.divergence_ratio * response.reference.max(args.a0_ratio * response.reference),
+        )?;
+        sim_options.output_interval = options.output_interval;
+        let (_, l) = simulate_with_tangents(
+            &ss,
+            &x0,
+            &sim_options,
+            TangentRequest::Spectrum,
+            args.transient,
+        )?;
+        l
+    } else {
+        None
+    };
     let sim = &response.simulation;
     let stop = match sim.stop {
         Stop::End => "end",
@@ -126,6 +174,14 @@ pub fn run(args: &Args) -> Result<()> {
             "class": class,
             "period": response.period,
             "largest_lyapunov": response.classification.as_ref().and_then(|c| c.largest_lyapunov),
+            "lyapunov_source": response.lyapunov_source,
+            "integrator": Integrator::from(args.integrator).name(),
+            "lyapunov_spectrum": spectrum.as_ref().map(|l| json!({
+                "exponents": l.exponents,
+                "sum": l.exponents.iter().sum::<f64>(),
+                "mean_trace": l.mean_trace,
+                "measured_time": l.measured_time,
+            })),
             "note": response.note,
             "state_size": ss.size(),
             "lag_roots": rfa.lag_roots,
@@ -155,5 +211,15 @@ pub fn run(args: &Args) -> Result<()> {
         sim.stats.switches,
         response.poincare.len()
     );
+    if let Some(l) = &spectrum {
+        let shown: Vec<String> = l.exponents.iter().map(|e| format!("{e:.4}")).collect();
+        println!(
+            "Lyapunov spectrum (1/s, tangent flow over {:.3} s): {}; sum {:.4} = mean tr A {:.4}",
+            l.measured_time,
+            shown.join(", "),
+            l.exponents.iter().sum::<f64>(),
+            l.mean_trace
+        );
+    }
     Ok(())
 }

@@ -11,9 +11,15 @@ use crate::error::OdeError;
 /// `ρ·τ ≤ 1/2` the first neglected term is below `2^{-19}/19! ≈ 1.6e-23` of the state.
 pub const TAYLOR_DEGREE: usize = 18;
 
-/// The most cells an output interval may be split into (`ρ·h/(1/2)`); a system stiffer
-/// than this for the chosen output interval is refused with [`OdeError::TooManyCells`].
-pub const MAX_CELLS: usize = 4096;
+/// The most cells one propagation interval is split into (`ρ·h/(1/2)`): a longer output
+/// interval is propagated in `p` equal intervals between samples, so that the precomputed
+/// sub-grid rows stay small. More than [`MAX_CELLS`] cells per output interval in all is
+/// refused with [`OdeError::TooManyCells`].
+pub const CELLS_PER_INTERVAL: usize = 64;
+
+/// The most cells per output interval (`CELLS_PER_INTERVAL` times the intervals per
+/// sample).
+pub const MAX_CELLS: usize = 1 << 32;
 
 /// Bound of `ρ·h_c` for the cell length `h_c`.
 const CELL_RHO: f64 = 0.5;
@@ -99,6 +105,7 @@ pub struct ExactFlow<const N: usize> {
     pub(crate) lower: f64,
     pub(crate) upper: f64,
     pub(crate) h: f64,
+    pub(crate) per_sample: usize,
     pub(crate) h_cell: f64,
     pub(crate) cells: usize,
     pub(crate) rho: f64,
@@ -182,16 +189,10 @@ impl<const N: usize> ExactFlow<N> {
                 max: MAX_CELLS,
             });
         }
-        let cells = needed as usize;
-        let region = |i: usize| {
-            RegionFlow::new(
-                &system.a[i],
-                &system.b[i],
-                &system.c,
-                output_interval,
-                cells,
-            )
-        };
+        let per_sample = (needed / CELLS_PER_INTERVAL as f64).ceil().max(1.0) as usize;
+        let h = output_interval / per_sample as f64;
+        let cells = (h * rho / CELL_RHO).ceil().max(1.0) as usize;
+        let region = |i: usize| RegionFlow::new(&system.a[i], &system.b[i], &system.c, h, cells);
         let (lower, upper) = (-system.s, system.s);
         let continuous = continuous_across(
             &system.a[1],
@@ -212,8 +213,9 @@ impl<const N: usize> ExactFlow<N> {
             regions: [region(0), region(1), region(2)],
             lower,
             upper,
-            h: output_interval,
-            h_cell: output_interval / cells as f64,
+            h,
+            per_sample,
+            h_cell: h / cells as f64,
             cells,
             rho,
             continuous,
@@ -222,10 +224,15 @@ impl<const N: usize> ExactFlow<N> {
 
     /// The output interval, s.
     pub fn output_interval(&self) -> f64 {
-        self.h
+        self.h * self.per_sample as f64
     }
 
-    /// Cells per output interval.
+    /// Propagation intervals per output interval.
+    pub fn intervals_per_sample(&self) -> usize {
+        self.per_sample
+    }
+
+    /// Cells per propagation interval.
     pub fn cells(&self) -> usize {
         self.cells
     }

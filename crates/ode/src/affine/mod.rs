@@ -58,7 +58,7 @@ mod transition;
 #[cfg(test)]
 mod tests;
 
-pub use flow::{ExactFlow, MAX_CELLS, TAYLOR_DEGREE};
+pub use flow::{ExactFlow, CELLS_PER_INTERVAL, MAX_CELLS, TAYLOR_DEGREE};
 pub use propagate::{propagate, ExactObserver, ExactOptions, ExactOutcome};
 pub use tangent::TangentSet;
 pub use transition::Transition;

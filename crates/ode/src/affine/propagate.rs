@@ -26,7 +26,8 @@ pub struct ExactOptions {
 
 /// What [`propagate`] reports besides its outcome.
 pub trait ExactObserver<const N: usize> {
-    /// The state at every output time `k·h` (`k = 0, 1, …`) up to the end or the stop.
+    /// The state at every output time `k·h` (`k = 0, 1, …`, `h` the output interval) up to
+    /// the end or the stop.
     fn sample(&mut self, _t: f64, _x: &SVector<f64, N>) {}
     /// A located extremum of `α` (a zero of `α̇`): `maximum` when `α̇` goes from `+` to `−`.
     fn extremum(&mut self, _t: f64, _alpha: f64, _maximum: bool) {}
@@ -157,7 +158,9 @@ where
             return Ok(run.finish(StopReason::Bound));
         }
         run.t = t1;
-        run.observer.sample(t1, &run.x);
+        if (k + 1) % flow.per_sample == 0 {
+            run.observer.sample(t1, &run.x);
+        }
         run.tangents.renormalize(t0, t1);
     }
     let t_last = intervals as f64 * h;
