@@ -34,8 +34,10 @@ pub fn describing_function(amplitude_ratio: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// PHYSICS.md tabulates N(A)/K_α to 4 decimals; a 1e-4 tolerance is half a unit in the
-    /// last printed digit plus rounding.
+    /// The closed-form describing function of a dead zone (Gelb & Vander Velde, *Multiple-
+    /// Input Describing Functions*, 1968; for freeplay, Lee, Price & Wong 1999),
+    /// N/K_α = 1 − (2/π)[asin(s/A) + (s/A)√(1 − (s/A)²)], evaluated by hand to 4 decimals;
+    /// a 1e-4 tolerance is half a unit in the last printed digit plus rounding.
     #[test]
     fn describing_function_matches_tabulated_values() {
         for (ratio, expected) in [

@@ -91,7 +91,9 @@ mod tests {
     use super::*;
     use crate::aero::SectionCoefficients;
 
-    /// PHYSICS.md tabulates C(k) to 5 decimals: 1e-5 is the rounding of the table.
+    /// Theodorsen (1935, NACA Report 496) C(k) = F + iG as tabulated to 5 decimals (e.g.
+    /// Bisplinghoff, Ashley & Halfman, *Aeroelasticity*, 1955, ch. 5): 1e-5 is the
+    /// rounding of the table.
     #[test]
     fn theodorsen_function_matches_table() {
         for (k, re, im) in [
@@ -137,17 +139,50 @@ mod tests {
         }
     }
 
-    /// Quasi-steady check against the closed form for pure plunge: c_l/(h/b) = 2π·C(k)·ik·(−1)...
-    /// L for h = b·e^{iωt}: πρb²(−ω²b) + 2πρUbC·iωb; divided by q c = ρU²b:
-    /// c_l,h = −πk² + 2πC(k)·ik.
+    /// The same theory in the independent notation of Smilg & Wasserman (1942), as printed
+    /// by Bisplinghoff, Ashley & Halfman (1955, §5-6): with L_h = 1 − 2iC/k,
+    /// L_α = ½ − i(1 + 2C)/k − 2C/k², M_h = ½, M_α = ⅜ − i/k,
+    /// `L = −πρb³ω²{L_h h/b + [L_α − L_h(½ + a)]α}`,
+    /// `M = πρb⁴ω²{[M_h − L_h(½ + a)]h/b + [M_α − (L_α + M_h)(½ + a) + L_h(½ + a)²]α}`.
+    /// Every coefficient enters differently (the a-dependence is the rigid-body transfer of
+    /// the mid-chord loads, the k-dependence explicit), so agreement of the full 2×2 matrix
+    /// to round-off (measured ≤ 4e-16 relative; bound 1e-12) checks the whole expression,
+    /// not only its signs. k from 0.01 (the 1/k² terms dominate) to 3, a_h from −0.5 to 0.3.
     #[test]
-    fn plunge_closed_form() {
-        for k in [0.05, 0.3, 1.2] {
-            let c = theodorsen_function(k);
-            let q = section_matrix(0.5, -0.25, k, c);
-            let s = SectionCoefficients::from_section_matrix(&q, 0.5);
-            let expected = -PI * k * k + 2.0 * PI * c * Complex64::new(0.0, k);
-            assert!((s.cl_h - expected).norm() < 1e-12, "k={k}");
+    fn matches_smilg_wasserman_coefficients() {
+        let b = 0.078;
+        let i = Complex64::i();
+        let mut worst = 0.0f64;
+        for a in [-0.5, -0.25, 0.0, 0.3] {
+            for k in [0.01, 0.05, 0.3, 1.2, 3.0] {
+                let c = theodorsen_function(k);
+                let q = section_matrix(b, a, k, c);
+                let l_h = 1.0 - 2.0 * i * c / k;
+                let l_a = 0.5 - i * (1.0 + 2.0 * c) / k - 2.0 * c / (k * k);
+                let (m_h, m_a) = (Complex64::new(0.5, 0.0), 0.375 - i / k);
+                let e = 0.5 + a;
+                // ρ = U = 1 as in `section_matrix`: ω = k/b, q = ½; unit h is h/b = 1/b.
+                let w2 = (k / b) * (k / b);
+                let lift = |hb: f64, alpha: f64| {
+                    -PI * b.powi(3) * w2 * (l_h * hb + (l_a - l_h * e) * alpha)
+                };
+                let moment = |hb: f64, alpha: f64| {
+                    PI * b.powi(4)
+                        * w2
+                        * ((m_h - l_h * e) * hb + (m_a - (l_a + m_h) * e + l_h * e * e) * alpha)
+                };
+                let expected = Matrix2::new(
+                    -lift(1.0 / b, 0.0) / 0.5,
+                    -lift(0.0, 1.0) / 0.5,
+                    moment(1.0 / b, 0.0) / 0.5,
+                    moment(0.0, 1.0) / 0.5,
+                );
+                let scale = expected.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                let err = (q - expected).iter().map(|z| z.norm()).fold(0.0, f64::max) / scale;
+                worst = worst.max(err);
+                assert!(err < 1e-12, "a {a} k {k}: {q} vs {expected}");
+            }
         }
+        eprintln!("Smilg–Wasserman form: worst relative difference {worst:.1e}");
     }
 }
