@@ -102,12 +102,15 @@ mod tests {
     use super::*;
 
     /// On the seed model's DLM data (rigid and flexible, K_α = 2400, 4 modes, 4 lags) the
-    /// optimized lags beat the initial guess. The achieved errors are recorded in
-    /// docs/validation.md; we require < 5 % per element (elements below 1e-3 of the largest
-    /// are measured against that floor) so a regression in the fit shows.
+    /// optimized lags beat the initial guess. Max relative error per element (elements
+    /// below 1e-3 of the largest are measured against that floor), measured: rigid
+    /// 7.1e-3 → 1.29e-3, flexible 1.4e-2 → 2.41e-3. Bounds 1.5× the measured optimum
+    /// (2e-3, 3.6e-3: the fit is deterministic, the margin is for the simplex path under
+    /// other floating-point environments) and an improvement of at least 3× over the
+    /// initial lags (measured 5.5×, 5.8×); the unoptimized fit fails both.
     #[test]
     fn rfa_on_seed_dlm_data() {
-        for kind in ["rigid", "flexible"] {
+        for (kind, bound) in [("rigid", 2e-3), ("flexible", 3.6e-3)] {
             let text = std::fs::read_to_string(format!(
                 "{}/../../sweeps/models/{kind}-ka2400.json",
                 env!("CARGO_MANIFEST_DIR")
@@ -119,14 +122,14 @@ mod tests {
                 "{kind}: RFA initial {:.3e} → optimized {:.3e}, lags {:?}",
                 rfa.initial_max_relative_error, rfa.max_relative_error, rfa.lag_roots
             );
-            assert!(rfa.max_relative_error < rfa.initial_max_relative_error);
+            assert!(3.0 * rfa.max_relative_error < rfa.initial_max_relative_error);
             let k_max = *airfoil.rfa_grid().last().unwrap();
             assert!(rfa
                 .lag_roots
                 .iter()
                 .all(|&b| (1e-3..=3.0 * k_max).contains(&b)));
             assert!(
-                rfa.max_relative_error < 0.05,
+                rfa.max_relative_error < bound,
                 "{kind}: {}",
                 rfa.max_relative_error
             );

@@ -368,9 +368,10 @@ fn samples_and_velocity_zero_events_match_exact_solution() {
 
 #[test]
 fn linear_system_adaptive_accuracy_against_matrix_exponential() {
-    // Damped 2-DOF oscillator; rtol 1e-10, atol 1e-12. The global error at t = 10 must be
-    // within the tolerance scale: |e_i| ≤ 10·(atol + rtol·|x_i|)·… we use the RMS-scaled
-    // error ≤ 10 (local tolerances accumulate over ~100 steps; observed well below).
+    // Damped 2-DOF oscillator; rtol 1e-10, atol 1e-12. The global error at t = 10 in the
+    // solver's own RMS-scaled norm (1 = the tolerance scale): measured 0.048 after 252
+    // steps (the PI controller keeps each local error well below 1, and they do not
+    // accumulate to more); bound 0.15, 3× the measurement and still below the scale.
     let (k11, k12, c) = (2.0, -1.0, 0.05);
     let a = Matrix4::new(
         0.0,
@@ -402,7 +403,7 @@ fn linear_system_adaptive_accuracy_against_matrix_exponential() {
         out.stats
     );
     assert_eq!(out.t, 10.0);
-    assert!(scaled < 10.0, "scaled error {scaled}");
+    assert!(scaled < 0.15, "scaled error {scaled}");
 }
 
 #[test]

@@ -293,8 +293,9 @@ mod tests {
     fn fixed_step_linear_system_converges_at_least_sixth_order() {
         // On linear problems only the "tall" trees matter; for this pair b·A⁶·1 = (1 −
         // 0.0018)/7! (exact rational check), so the h⁶ error term is ~500x smaller than
-        // usual and the observed slope at practical h is ≈ 7–8 (pre-asymptotic). We check
-        // ≥ 6 − 0.3 against the matrix exponential.
+        // usual and the observed slope at practical h is pre-asymptotic (measured 7.11, 6.98
+        // for n = 20 → 40 → 80). Against the matrix exponential we assert what the nonlinear
+        // problem above asserts: 5.7 < slope < 8, decreasing towards 6, the last < 7.2.
         let a = a_matrix();
         let f = move |_t: f64, x: &Vector4<f64>| a * x;
         let ns = [20usize, 40, 80];
@@ -306,9 +307,11 @@ mod tests {
             .collect();
         let p = slope(&hs, &es);
         eprintln!("linear fixed-step errors {es:?}, observed orders {p:?}");
-        for &pi in &p {
-            assert!(pi > 5.7, "orders {p:?}");
-        }
+        assert!(p.iter().all(|&pi| pi > 5.7 && pi < 8.0), "orders {p:?}");
+        assert!(
+            p.windows(2).all(|w| w[1] < w[0]) && p[p.len() - 1] < 7.2,
+            "orders {p:?}"
+        );
     }
 
     #[test]
