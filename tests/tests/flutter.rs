@@ -21,8 +21,9 @@ fn rigid_theodorsen() -> std::path::PathBuf {
 }
 
 /// The textbook typical section with Jones' C(k): U_F/(bω_α) = 2.170, ω_F/ω_α = 0.644
-/// (±0.002, the printed digits), divergence 2√2 (closed form, 1e-6 for the JSON round
-/// trip); b = 1 m and ω_α = 1 rad/s, so speeds are reduced velocities.
+/// (±0.002, the printed digits), divergence 2√2 (closed form, 1e-9 as in the unit test:
+/// the JSON carries every digit); b = 1 m and ω_α = 1 rad/s, so speeds are reduced
+/// velocities.
 #[test]
 fn flutter_hodges_json() {
     let v = run_json(&["flutter", HODGES, "--json"]);
@@ -36,7 +37,7 @@ fn flutter_hodges_json() {
     assert!((f["reduced_frequency"].as_f64().unwrap() - wf / uf).abs() < 1e-9);
     assert_eq!(f["mode"], 2);
     let ud = v["divergence"]["speed"].as_f64().unwrap();
-    assert!((ud - 8f64.sqrt()).abs() < 1e-6, "{ud}");
+    assert!((ud - 8f64.sqrt()).abs() < 1e-9, "{ud}");
     assert_eq!(v["mach"], 0.0);
     let branches = v["branches"].as_array().unwrap();
     assert_eq!(branches.len(), 2);
@@ -81,7 +82,7 @@ fn flutter_null_outside_searched_range() {
     assert!(String::from_utf8_lossy(&text.stdout).contains("none in the searched range"));
 }
 
-/// `lco` JSON shape; N(A)/K_α from the table of PHYSICS.md (1e-4); the LCO speed tends to
+/// `lco` JSON shape; N(A)/K_α against the closed form to 4 decimals (1e-4); the LCO speed tends to
 /// the linear flutter speed as A/s grows (A/s = 1e4: 1e-3 relative); the minimum is the
 /// lowest speed.
 #[test]

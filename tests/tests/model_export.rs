@@ -142,15 +142,18 @@ fn exported_system_integrates_independently() {
 
 #[test]
 fn model_export_bad_arguments_exit_2() {
+    // A fresh path of this test's own (no file shared with other runs): nothing written.
+    let target = temp_file("x.json", "").with_file_name("not-written.json");
     let out = run(&[
         "model",
         "sweeps/models/rigid-ka2400.json",
         "--velocity",
         "-1",
         "--export",
-        "/tmp/x.json",
+        target.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(2));
+    assert!(!target.exists());
     let out = run(&[
         "model",
         "sweeps/models/rigid-ka2400.json",

@@ -6,7 +6,8 @@ use common::{run, run_json};
 
 /// The rigid K_α = 2400 section at 180 m/s, α₀/s = 1: the response settles on the offset
 /// static equilibrium just outside the gap, α*/s = K_α/(K_α − q c² c_m,α) = 1.1759 with the
-/// DLM's c_m,α = 0.74355 (`freeplay aero`): 1e-4 relative on the 2 s run's amplitude.
+/// DLM's c_m,α = 0.7435503 (`freeplay aero`): 1e-6 relative on the 2 s run's amplitude
+/// (measured 1.1e-9; the bound is 14× the rounding of the printed c_m,α).
 #[test]
 fn simulate_json_settles_on_offset_equilibrium() {
     let v = run_json(&[
@@ -23,7 +24,7 @@ fn simulate_json_settles_on_offset_equilibrium() {
     let q = 0.5 * 1.225 * 180.0f64 * 180.0;
     let expected = 2400.0 / (2400.0 - q * 0.156f64.powi(2) * 0.743_550_3);
     let r = v["pitch_amplitude_ratio"].as_f64().unwrap();
-    assert!((r - expected).abs() < 1e-4 * expected, "{r} vs {expected}");
+    assert!((r - expected).abs() < 1e-6 * expected, "{r} vs {expected}");
     assert!(v["steps"].as_u64().unwrap() > 100);
     assert!(v["rhs_evaluations"].as_u64().unwrap() > v["steps"].as_u64().unwrap());
 }
@@ -104,8 +105,15 @@ fn simulate_classifies_the_seed_cases() {
     let lco = sim("sweeps/models/rigid-ka2400.json", "180", "2", &[]);
     assert_eq!(lco["class"], "lco", "{lco}");
     assert_eq!(lco["period"], 1);
+    // Regression pins on the LCO (the code's own output, max|α|/s = 5.909825 at
+    // 149.76149 Hz; the describing function, a second method, predicts 5.797 at 149.49 Hz,
+    // `describing_function_predicts_the_time_domain_lco`): 1e-5 relative, far above the
+    // 1.7e-8 by which the α₀/s = 5 run reaches the same cycle (what a different integration
+    // path to the same stable cycle changes), far below any change of the model.
     let f = lco["frequency_hz"].as_f64().unwrap();
-    assert!((100.0..200.0).contains(&f), "{f}");
+    let a = lco["pitch_amplitude_ratio"].as_f64().unwrap();
+    assert!((f - 149.76149).abs() < 1e-5 * 149.76149, "{f}");
+    assert!((a - 5.909825).abs() < 1e-5 * 5.909825, "{a}");
     let long = ["--duration", "3", "--transient", "1.5"];
     let periodic = sim("sweeps/models/rigid-ka800.json", "200", "1", &long);
     assert_eq!(periodic["class"], "periodic", "{periodic}");
