@@ -390,14 +390,19 @@ mod tests {
     /// The consistency check every user runs: the linear state-space system (Roger RFA,
     /// modal viscous damping) goes unstable at the p-k flutter speed computed with the
     /// same viscous damping directly on Q(k). They differ only through the RFA's fit error
-    /// (max 0.13 % rigid, 0.24 % flexible per element): 0.5 % on the speed. Measured:
+    /// (ε = max 0.13 % rigid, 0.24 % flexible per element): bound ε on the speed. Measured:
     /// rigid K_α = 2400 213.084 vs 213.215 m/s, rigid 800 165.785 vs 165.922, flexible 2400
-    /// 164.778 vs 164.798 (≤ 0.08 %).
+    /// 164.778 vs 164.798, flexible 800 165.163 vs 165.251 (≤ 0.08 %).
     #[test]
     fn state_space_flutter_speed_matches_pk() {
         use crate::flutter::pk::{pk, PkDamping, PkOptions};
         use crate::flutter::system::{AeroTable, FlutterSystem, Order};
-        for (kind, ka) in [("rigid", 2400), ("rigid", 800), ("flexible", 2400)] {
+        for (kind, ka) in [
+            ("rigid", 2400),
+            ("rigid", 800),
+            ("flexible", 2400),
+            ("flexible", 800),
+        ] {
             let airfoil = seed(kind, ka);
             let rfa = airfoil.fit_rfa(0.0).unwrap();
             let system = FlutterSystem::new(&airfoil, Order::Reduced);
@@ -414,11 +419,17 @@ mod tests {
             let ss_speed = StateSpace::flutter_speed(&airfoil, &rfa, 2.0 * pk_speed, 100)
                 .unwrap()
                 .unwrap();
-            eprintln!("{kind} K_α = {ka}: p-k {pk_speed:.3} m/s, state space {ss_speed:.3} m/s");
-            assert!(
-                (ss_speed - pk_speed).abs() < 5e-3 * pk_speed,
-                "{kind} {ka}: {ss_speed} vs {pk_speed}"
+            // The state space differs from p-k only by the RFA: a relative fit error ε moves
+            // the flutter speed by about ε/2 (U ∝ q^½); measured |ΔU|/U = 0.48ε, 0.64ε,
+            // 0.05ε, 0.22ε (ε = 1.3e-3 rigid, 2.4e-3 flexible), so the bound is ε itself.
+            let eps = rfa.max_relative_error;
+            let diff = (ss_speed - pk_speed).abs() / pk_speed;
+            eprintln!(
+                "{kind} K_α = {ka}: p-k {pk_speed:.3} m/s, state space {ss_speed:.3} m/s \
+                 ({diff:.2e} = {:.2}ε, ε = {eps:.2e})",
+                diff / eps
             );
+            assert!(diff < eps, "{kind} {ka}: {ss_speed} vs {pk_speed}, ε {eps}");
         }
     }
 }

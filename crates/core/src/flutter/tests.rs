@@ -56,6 +56,18 @@ fn seed(name: &str) -> Airfoil {
     Airfoil::new(&model(name)).unwrap()
 }
 
+/// The reduced-order V-g flutter point with the default options.
+fn vg_flutter(airfoil: &Airfoil, table: &AeroTable) -> FlutterPoint {
+    vg(
+        &FlutterSystem::new(airfoil, Order::Reduced),
+        table,
+        &VgOptions::default(),
+    )
+    .unwrap()
+    .flutter
+    .unwrap()
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
@@ -88,7 +100,10 @@ fn vg_and_pk_agree() {
         .unwrap(),
     )
     .unwrap();
-    for airfoil in [&hodges, &rigid, &flexible, &soft] {
+    // All four seed models (the pinned speeds of `seed_flutter_and_divergence`).
+    let rigid800 = seed("rigid-ka800");
+    let flexible800 = seed("flexible-ka800");
+    for airfoil in [&hodges, &rigid, &flexible, &rigid800, &flexible800, &soft] {
         let table = AeroTable::new();
         let system = FlutterSystem::new(airfoil, Order::Reduced);
         let v = vg(&system, &table, &VgOptions::default())
@@ -283,14 +298,7 @@ fn rigid_divergence_closed_form() {
 fn lco_tends_to_linear_flutter() {
     for airfoil in [hodges(LiftDeficiency::Jones), seed("rigid-ka2400")] {
         let table = AeroTable::new();
-        let linear = vg(
-            &FlutterSystem::new(&airfoil, Order::Reduced),
-            &table,
-            &VgOptions::default(),
-        )
-        .unwrap()
-        .flutter
-        .unwrap();
+        let linear = vg_flutter(&airfoil, &table);
         let r = describing_function_lco(&airfoil, &table, &[100.0, 1e4], &LcoOptions::default())
             .unwrap();
         let u100 = r.points[0].flutter.unwrap().speed;
@@ -328,18 +336,57 @@ fn lco_seed_trends() {
             "{p:?}"
         );
     }
+    // The flexible model (4 modes): the same picture, minimum 146.66 m/s at A/s = 2.754.
+    let flexible = describing_function_lco(
+        &seed("flexible-ka2400"),
+        &AeroTable::new(),
+        &[2.0, 2.5, 3.0, 5.0],
+        &LcoOptions::default(),
+    )
+    .unwrap();
+    let m = flexible.minimum.unwrap();
+    eprintln!(
+        "K_α 2400 flexible: minimum {:.3} m/s at A/s {:.4}",
+        m.flutter.unwrap().speed,
+        m.amplitude_ratio
+    );
+    assert!((2.0..3.0).contains(&m.amplitude_ratio), "{m:?}");
+    for p in &flexible.points {
+        assert_eq!(
+            p.stable,
+            Some(p.amplitude_ratio > m.amplitude_ratio),
+            "{p:?}"
+        );
+    }
+    // K_α = 800: every LCO unstable and above the linear flutter speed, the LCO speed
+    // falling with amplitude towards it (measured 247.47, 203.31, 181.76, 168.08 m/s at
+    // A/s = 3, 5, 10, 100; linear 166.84).
     let airfoil = seed("rigid-ka800");
     let table = AeroTable::new();
-    let r = describing_function_lco(&airfoil, &table, &[3.0, 5.0, 10.0], &LcoOptions::default())
-        .unwrap();
+    let linear = vg_flutter(&airfoil, &table).speed;
+    let r = describing_function_lco(
+        &airfoil,
+        &table,
+        &[3.0, 5.0, 10.0, 100.0],
+        &LcoOptions::default(),
+    )
+    .unwrap();
     assert!(r.points.iter().all(|p| p.stable == Some(false)), "{r:?}");
+    let speeds: Vec<f64> = r.points.iter().map(|p| p.flutter.unwrap().speed).collect();
+    eprintln!("K_α 800 rigid: LCO speeds {speeds:?}, linear {linear}");
+    assert!(speeds.windows(2).all(|w| w[1] < w[0]), "{speeds:?}");
+    assert!(speeds.iter().all(|&u| u > linear), "{speeds:?} vs {linear}");
 }
 
 /// Seed trends (DLM, M = 0, 4-mode basis). Measured (V-g, g_s = 0.01):
 /// rigid K_α = 800: flutter 166.84 m/s, 121.58 Hz, divergence 268.67 m/s;
 /// rigid 2400: 213.79 m/s, 157.55 Hz, divergence 465.34; flexible 800: 166.14 m/s,
 /// 117.39 Hz, divergence 248.80; flexible 2400: 165.41 m/s, 142.30 Hz, divergence 383.27.
-/// Regression to 1e-6 relative, and the seed's statements: the flexible flutter speed is
+/// These are regression pins (the code's own output to 8 digits, checked to 1e-6
+/// relative), not references: the rigid ones are cross-checked against strip theory in
+/// `dlm_against_theodorsen_flutter`, all four by p-k in `vg_and_pk_agree` and by the
+/// state-space eigenvalues in `statespace::tests::state_space_flutter_speed_matches_pk`.
+/// Also the seed's statements: the flexible flutter speed is
 /// below the rigid one at K_α = 2400 (ω_α/ω_h = 1.41 > 1); divergence is above flutter at
 /// both stiffnesses (ω_α/ω_h ≥ 0.815 > 0.7).
 #[test]
@@ -447,15 +494,121 @@ fn pitch_stiffness_study_trends() {
     }
 }
 
-/// The AR = 20 DLM loses 5.5 % of the steady lift at mid-span. Rigid K_α = 2400, V-g on
-/// k ∈ [0.1, 2] (15 points, refined): DLM AR 20 213.79 m/s, Theodorsen (exact C(k))
-/// 217.60 m/s (+1.8 %), and (ignored test below) DLM AR 100 214.09 m/s. Divergence:
-/// 465.34, 452.78 and 455.11 m/s (∝ c_lα^(−1/2): the 5.5 % deficit raises it 2.8 %). The
-/// flutter speed is insensitive to the span deficit (AR 100 moves it 0.14 %); the
-/// remaining 1.7 % to Theodorsen is the chordwise discretization (10 boxes). Checked:
-/// Theodorsen within 3 % of DLM AR 20 and above it.
+/// Flutter and divergence of a seed model by `method` (default V-g options and model
+/// settings otherwise): (flutter point, divergence speed, the airfoil).
+fn speeds_by(
+    name: &str,
+    method: crate::model::AeroMethod,
+    edit: impl Fn(&mut ModelSpec),
+) -> (FlutterPoint, f64, Airfoil) {
+    let mut spec = model(name);
+    spec.aero.method = method;
+    edit(&mut spec);
+    let airfoil = Airfoil::new(&spec).unwrap();
+    let table = AeroTable::new();
+    let f = vg_flutter(&airfoil, &table);
+    let d = divergence(&FlutterSystem::new(&airfoil, Order::Reduced), &table)
+        .unwrap()
+        .unwrap();
+    (f, d.speed, airfoil)
+}
+
+/// Independent cross-check of the seed rigid models' DLM speeds (the pinned values of
+/// `seed_flutter_and_divergence`): Theodorsen strip theory with the exact C(k) on the same
+/// 2-DOF structure, a different aerodynamic method (closed-form 2D potential flow against
+/// a 3D lattice of 10 × 20 boxes on an AR 20 wing, mid-span strip).
+///
+/// Divergence depends on the steady pitching moment only (rigid section:
+/// q_D = K_α/(c² c_m,α)), so U_D,DLM/U_D,strip = (c_m,α,strip/c_m,α,DLM)^½ exactly (1e-9,
+/// the solvers' tolerance). The DLM's steady mid-span c_m,α = 0.74355 is 5.3 % below
+/// strip theory's π(a_h + ½) = 0.78540 (finite span: between 0 and the lifting-line 2/AR),
+/// so DLM divergence is 2.78 % above strip theory (measured 268.666 vs 261.410 m/s,
+/// K_α = 800; 465.343 vs 452.776, K_α = 2400); bound: above, by less than
+/// (1 + 2/AR)^½ − 1 = 4.9 %.
+///
+/// Flutter: DLM 166.841 vs strip 169.120 m/s (−1.35 %, K_α = 800), 213.785 vs 217.599
+/// (−1.75 %, K_α = 2400). The difference is the DLM's section-load error at the flutter
+/// frequency: ε = the largest relative difference of the four section coefficients
+/// (c_l,α, c_l,h, c_m,α, c_m,h) between the DLM and strip theory at the DLM's k_F
+/// (measured ε = 6.07 %, 6.12 %). A relative load error ε moves the flutter dynamic
+/// pressure by at most about ε (q_F·Q is what the flutter determinant fixes), the speed
+/// (U ∝ q^½) by ε/2: the bound. Measured |ΔU|/U = 0.44 and 0.57 of ε/2.
+/// The chordwise discretization is not the cause: 5 → 10 → 20 chordwise boxes move the
+/// K_α = 2400 flutter speed 212.550 → 213.785 → 214.057 m/s (converging at order ≈ 2, the
+/// 10-box value 0.16 % from the extrapolated limit), and AR 100 (`dlm_ar100_flutter`)
+/// 0.14 %.
 #[test]
 fn dlm_against_theodorsen_flutter() {
+    use crate::model::AeroMethod::{Dlm, Theodorsen};
+    for name in ["rigid-ka800", "rigid-ka2400"] {
+        let (fd, dd, dlm) = speeds_by(name, Dlm, |_| {});
+        let (ft, dt, strip) = speeds_by(name, Theodorsen, |_| {});
+        let ar = dlm.spec.aero.aspect_ratio;
+        let steady_d = dlm.aero.section_coefficients(0.0, 0.0).unwrap();
+        let steady_t = strip.aero.section_coefficients(0.0, 0.0).unwrap();
+        let ratio = (steady_t.cm_alpha.re / steady_d.cm_alpha.re).sqrt();
+        let sd = dlm
+            .aero
+            .section_coefficients(0.0, fd.reduced_frequency)
+            .unwrap();
+        let st = strip
+            .aero
+            .section_coefficients(0.0, fd.reduced_frequency)
+            .unwrap();
+        let eps = [
+            (sd.cl_alpha, st.cl_alpha),
+            (sd.cl_h, st.cl_h),
+            (sd.cm_alpha, st.cm_alpha),
+            (sd.cm_h, st.cm_h),
+        ]
+        .iter()
+        .map(|(d, t)| (d - t).norm() / t.norm())
+        .fold(0.0, f64::max);
+        eprintln!(
+            "{name}: flutter DLM {:.6} vs strip {:.6} m/s ({:+.3e}), k {:.5}/{:.5}, ε(k_F) {eps:.3e}; \
+             divergence {dd:.6} vs {dt:.6} ({:+.3e}), (c_mα ratio)^½ − 1 = {:.6e}",
+            fd.speed,
+            ft.speed,
+            (fd.speed - ft.speed) / ft.speed,
+            fd.reduced_frequency,
+            ft.reduced_frequency,
+            (dd - dt) / dt,
+            ratio - 1.0
+        );
+        assert!((dd / dt - ratio).abs() < 1e-9, "{dd} {dt} {ratio}");
+        assert!(dd > dt && dd / dt < (1.0 + 2.0 / ar).sqrt());
+        assert!(
+            rel(fd.speed, ft.speed) < 0.5 * eps,
+            "{} vs {}: ε {eps}",
+            fd.speed,
+            ft.speed
+        );
+    }
+    let chordwise: Vec<f64> = [5, 20]
+        .into_iter()
+        .map(|n| {
+            speeds_by("rigid-ka2400", Dlm, |s| s.aero.chordwise_boxes = n)
+                .0
+                .speed
+        })
+        .collect();
+    let ten = speeds_by("rigid-ka2400", Dlm, |_| {}).0.speed;
+    let (d1, d2) = (ten - chordwise[0], chordwise[1] - ten);
+    eprintln!(
+        "chordwise 5/10/20: {} {ten} {}: steps {d1:.4} {d2:.4}",
+        chordwise[0], chordwise[1]
+    );
+    assert!(d1 > 0.0 && d2 > 0.0 && d1 > 3.0 * d2, "{d1} {d2}");
+}
+
+/// Convergence with the aspect ratio (100 spanwise boxes at AR 100: 25× the influence
+/// cost, ~13 s), rigid K_α = 2400, V-g on k ∈ [0.1, 2] (15 points): from AR 20 to AR 100
+/// both speeds move towards strip theory (the AR → ∞ limit of the span effect): flutter
+/// 213.785 → 214.088 (strip 217.599) m/s, divergence 465.343 → 455.107 (strip 452.776).
+/// The values at AR 100 are also pinned (regression, 1e-4: the code's own output, so a
+/// change in the kernel or the span discretization shows).
+#[test]
+fn dlm_ar100_flutter() {
     let run = |method: crate::model::AeroMethod, ar: f64, boxes: usize| {
         let mut spec = model("rigid-ka2400");
         spec.aero.method = method;
@@ -471,40 +624,18 @@ fn dlm_against_theodorsen_flutter() {
         let f = vg(&system, &table, &options).unwrap().flutter.unwrap();
         let d = divergence(&system, &table).unwrap().unwrap();
         eprintln!(
-            "{method:?} AR {ar}: flutter {:.3} m/s {:.3} Hz, divergence {:.3} m/s",
-            f.speed, f.frequency_hz, d.speed
+            "{method:?} AR {ar}: flutter {:.3} m/s, divergence {:.3} m/s",
+            f.speed, d.speed
         );
         (f.speed, d.speed)
     };
-    let (dlm, dlm_div) = run(crate::model::AeroMethod::Dlm, 20.0, 20);
-    let (th, th_div) = run(crate::model::AeroMethod::Theodorsen, 20.0, 20);
-    assert!(th > dlm && rel(th, dlm) < 0.03);
-    assert!(dlm_div > th_div && rel(dlm_div, th_div) < 0.04);
-}
-
-/// The same at AR 100 (100 spanwise boxes: 25× the influence cost, ~13 s): the finite-span
-/// effect on flutter and divergence is small (214.088 m/s at AR 100 vs 213.785 at AR 20,
-/// 217.60 for the strip theory of Theodorsen; docs/validation.md), pinned to 1e-4 so a
-/// change in the kernel or the span discretization shows.
-#[test]
-fn dlm_ar100_flutter() {
-    let mut spec = model("rigid-ka2400");
-    spec.aero.aspect_ratio = 100.0;
-    spec.aero.spanwise_boxes = 100;
-    let airfoil = Airfoil::new(&spec).unwrap();
-    let table = AeroTable::new();
-    let system = FlutterSystem::new(&airfoil, Order::Reduced);
-    let options = VgOptions {
-        reduced_frequencies: Some(log_grid(2.0, 0.1, 15)),
-        ..VgOptions::default()
-    };
-    let f = vg(&system, &table, &options).unwrap().flutter.unwrap();
-    let d = divergence(&system, &table).unwrap().unwrap();
-    eprintln!(
-        "AR 100: flutter {:.3} m/s, divergence {:.3} m/s",
-        f.speed, d.speed
-    );
-    assert!(rel(f.speed, 214.088) < 1e-4 && rel(d.speed, 455.107) < 1e-4);
+    use crate::model::AeroMethod::{Dlm, Theodorsen};
+    let (f100, d100) = run(Dlm, 100.0, 100);
+    let (f20, d20) = run(Dlm, 20.0, 20);
+    let (fs, ds) = run(Theodorsen, 20.0, 20);
+    assert!(f20 < f100 && f100 < fs, "{f20} {f100} {fs}");
+    assert!(ds < d100 && d100 < d20, "{ds} {d100} {d20}");
+    assert!(rel(f100, 214.088) < 1e-4 && rel(d100, 455.107) < 1e-4);
 }
 
 /// Matched Mach: the result's Mach equals U_F/a (to the 1e-7 iteration tolerance) and
