@@ -1,0 +1,372 @@
+//! docs/validation.md cannot drift from the tests: every test it cites exists, every table
+//! row has a kind, and the per-kind counts stated at the top of the page are the counts of
+//! its rows.
+//!
+//! The rules (also stated on the page):
+//! - A table is a run of lines starting with `|`; its first line is the header, the second
+//!   the separator. Every row has as many cells as the header (a literal `|` inside a cell
+//!   must be written `\|`, or Markdown splits the cell).
+//! - Every table has a `kind` column; each row's kind is one of [`KINDS`].
+//! - In the `test` column every backticked span is a citation:
+//!   - `freeplay-NAME` (a workspace crate): the names after it in the cell are tests of
+//!     that crate;
+//!   - `path::to::name` or `name`: a test function `fn name(` in a `*.rs` file of the
+//!     workspace (of the crate named before it in the cell, if one is); a leading path
+//!     segment must be a directory or file stem on the way to that file (`flutter::tests::x`
+//!     is `fn x` under `flutter/`), except the e2e-test names of `tests/tests/NAME.rs`;
+//!     `*` in the last segment is a wildcard that must match at least one test function;
+//!   - spans that are not identifiers or paths (`make test-slurm`) are commentary.
+//! - A `test` cell without a citation must be `same` (the row above's tests) or start with
+//!   `—` (no test: the row is reported, not checked); both are counted on the page.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The kinds of row (docs/validation.md explains each).
+const KINDS: [&str; 8] = [
+    "closed form",
+    "published",
+    "second method here",
+    "independent implementation",
+    "convergence",
+    "regression pin",
+    "specification",
+    "measurement",
+];
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn page() -> String {
+    std::fs::read_to_string(root().join("docs/validation.md")).unwrap()
+}
+
+/// Cells of a table line, split at unescaped `|`.
+fn cells(line: &str) -> Vec<String> {
+    let line = line.trim();
+    let inner = line
+        .strip_prefix('|')
+        .and_then(|l| l.strip_suffix('|'))
+        .unwrap_or_else(|| panic!("table line must start and end with |: {line}"));
+    let mut out = vec![String::new()];
+    let mut chars = inner.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '\\' if chars.peek() == Some(&'|') => {
+                out.last_mut().unwrap().push('|');
+                chars.next();
+            }
+            '|' => out.push(String::new()),
+            c => out.last_mut().unwrap().push(c),
+        }
+    }
+    out.into_iter().map(|c| c.trim().to_string()).collect()
+}
+
+struct Table {
+    /// 1-based line number of the header.
+    line: usize,
+    header: Vec<String>,
+    rows: Vec<(usize, Vec<String>)>,
+}
+
+fn tables(text: &str) -> Vec<Table> {
+    let mut out: Vec<Table> = Vec::new();
+    let mut in_table = false;
+    for (i, line) in text.lines().enumerate() {
+        if !line.trim_start().starts_with('|') {
+            in_table = false;
+            continue;
+        }
+        if !in_table {
+            in_table = true;
+            out.push(Table {
+                line: i + 1,
+                header: cells(line),
+                rows: Vec::new(),
+            });
+            continue;
+        }
+        let row = cells(line);
+        if row
+            .iter()
+            .all(|c| c.chars().all(|ch| ch == '-' || ch == ':'))
+        {
+            continue; // the separator
+        }
+        out.last_mut().unwrap().rows.push((i + 1, row));
+    }
+    out
+}
+
+/// Backticked spans of a cell.
+fn spans(cell: &str) -> Vec<&str> {
+    cell.split('`').skip(1).step_by(2).collect()
+}
+
+/// Every `*.rs` file of the workspace (crates/ and tests/, no build output).
+fn sources() -> Vec<(PathBuf, String)> {
+    fn walk(dir: &Path, out: &mut Vec<(PathBuf, String)>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            if path.is_dir() {
+                if name != "target" && !name.starts_with('.') {
+                    walk(&path, out);
+                }
+            } else if name.ends_with(".rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                out.push((path.strip_prefix(root()).unwrap().to_path_buf(), text));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for dir in ["crates", "tests"] {
+        walk(&root().join(dir), &mut out);
+    }
+    out
+}
+
+/// Workspace crates by package name (`freeplay-core` → `crates/core`).
+fn crates() -> BTreeMap<String, PathBuf> {
+    let mut out = BTreeMap::new();
+    for dir in ["crates", "tests"].map(|d| root().join(d)) {
+        let candidates: Vec<PathBuf> = if dir.ends_with("tests") {
+            vec![dir]
+        } else {
+            std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .collect()
+        };
+        for c in candidates {
+            let Ok(manifest) = std::fs::read_to_string(c.join("Cargo.toml")) else {
+                continue;
+            };
+            let name = manifest
+                .lines()
+                .find_map(|l| l.strip_prefix("name = "))
+                .map(|n| n.trim_matches('"').to_string())
+                .unwrap();
+            out.insert(name, c.strip_prefix(root()).unwrap().to_path_buf());
+        }
+    }
+    out
+}
+
+/// `name` with `*` wildcards matches `candidate`.
+fn glob(pattern: &str, candidate: &str) -> bool {
+    let parts: Vec<&str> = pattern.split('*').collect();
+    if parts.len() == 1 {
+        return pattern == candidate;
+    }
+    let (first, last) = (parts[0], parts[parts.len() - 1]);
+    if !candidate.starts_with(first) || !candidate[first.len()..].ends_with(last) {
+        return false;
+    }
+    let mut rest = &candidate[first.len()..candidate.len() - last.len()];
+    for middle in &parts[1..parts.len() - 1] {
+        match rest.find(middle) {
+            Some(i) => rest = &rest[i + middle.len()..],
+            None => return false,
+        }
+    }
+    true
+}
+
+/// Names of the functions defined in `text` (`fn name(` or `fn name<`).
+fn functions(text: &str) -> Vec<&str> {
+    text.match_indices("fn ")
+        .filter(|(i, _)| {
+            *i == 0 || !text[..*i].ends_with(|c: char| c.is_alphanumeric() || c == '_')
+        })
+        .filter_map(|(i, _)| {
+            let rest = &text[i + 3..];
+            let end = rest.find(|c: char| !(c.is_alphanumeric() || c == '_'))?;
+            matches!(&rest[end..end + 1], "(" | "<").then(|| &rest[..end])
+        })
+        .collect()
+}
+
+fn is_citation(span: &str) -> bool {
+    !span.is_empty()
+        && span.split("::").all(|s| {
+            !s.is_empty()
+                && s.chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' || c == '*')
+        })
+}
+
+/// Where the cited test is, or why it is not found.
+fn resolve(
+    citation: &str,
+    krate: Option<&Path>,
+    sources: &[(PathBuf, String)],
+) -> Result<(), String> {
+    let segments: Vec<&str> = citation.split("::").collect();
+    let name = segments[segments.len() - 1];
+    let first = (segments.len() > 1).then(|| segments[0]);
+    let hits = sources.iter().filter(|(path, text)| {
+        if krate.is_some_and(|k| !path.starts_with(k)) {
+            return false;
+        }
+        if let Some(first) = first {
+            let on_the_way = path.components().any(|c| {
+                let c = c.as_os_str().to_string_lossy();
+                c == first || c.strip_suffix(".rs") == Some(first)
+            });
+            if !on_the_way {
+                return false;
+            }
+        }
+        functions(text).iter().any(|f| glob(name, f))
+    });
+    match hits.count() {
+        0 => Err(format!(
+            "`{citation}`{}: no `fn {name}` found",
+            krate.map_or(String::new(), |k| format!(" in {}", k.display()))
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn column(table: &Table, name: &str) -> Option<usize> {
+    table.header.iter().position(|h| h == name)
+}
+
+#[test]
+fn every_cited_test_exists() {
+    let text = page();
+    let sources = sources();
+    let crates = crates();
+    let mut problems = Vec::new();
+    let mut cited = 0;
+    for table in tables(&text) {
+        let Some(test) = column(&table, "test") else {
+            continue;
+        };
+        let mut previous_cited = false;
+        for (line, row) in &table.rows {
+            let Some(cell) = row.get(test) else {
+                continue; // reported by the cell-count test
+            };
+            let mut krate: Option<&Path> = None;
+            let mut here = 0;
+            for span in spans(cell) {
+                if let Some(path) = crates.get(span) {
+                    krate = Some(path);
+                } else if span.starts_with("freeplay-") {
+                    problems.push(format!("line {line}: `{span}` is not a workspace crate"));
+                } else if is_citation(span) {
+                    here += 1;
+                    if let Err(e) = resolve(span, krate, &sources) {
+                        problems.push(format!("line {line}: {e}"));
+                    }
+                }
+            }
+            cited += here;
+            if here == 0 {
+                if cell.starts_with("same") {
+                    if !previous_cited {
+                        problems.push(format!(
+                            "line {line}: `same` without a row above citing tests"
+                        ));
+                    }
+                } else if !cell.starts_with('—') {
+                    problems.push(format!(
+                        "line {line}: test cell cites no test and does not start with `—`: {cell}"
+                    ));
+                }
+            } else {
+                previous_cited = true;
+            }
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "docs/validation.md:\n{}",
+        problems.join("\n")
+    );
+    assert!(
+        cited > 50,
+        "only {cited} citations found: is the parser broken?"
+    );
+}
+
+#[test]
+fn every_row_has_a_kind_and_the_counts_match_the_page() {
+    let text = page();
+    let mut problems = Vec::new();
+    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+    let (mut same, mut untested) = (0, 0);
+    for table in tables(&text) {
+        let Some(kind) = column(&table, "kind") else {
+            problems.push(format!("table at line {}: no `kind` column", table.line));
+            continue;
+        };
+        let test = column(&table, "test");
+        for (line, row) in &table.rows {
+            if row.len() != table.header.len() {
+                problems.push(format!(
+                    "line {line}: {} cells, the header has {} (escape a literal | as \\|)",
+                    row.len(),
+                    table.header.len()
+                ));
+                continue;
+            }
+            match KINDS.iter().find(|k| **k == row[kind]) {
+                Some(k) => *counts.entry(k).or_default() += 1,
+                None => problems.push(format!("line {line}: unknown kind `{}`", row[kind])),
+            }
+            if let Some(t) = test {
+                if row[t].starts_with("same") {
+                    same += 1;
+                } else if row[t].starts_with('—') {
+                    untested += 1;
+                }
+            }
+        }
+    }
+    // The page states: "**Rows per kind**: closed form N, published N, …; N rows cite the
+    // tests of the row above (`same`), N have no test (`—`)."
+    let stated = text
+        .lines()
+        .find(|l| l.starts_with("**Rows per kind**"))
+        .expect("a line starting with **Rows per kind**");
+    let mut expected = KINDS
+        .iter()
+        .map(|k| format!("{k} {}", counts.get(k).copied().unwrap_or(0)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    expected = format!(
+        "**Rows per kind**: {expected}; {same} rows cite the tests of the row above (`same`), {untested} have no test (`—`)."
+    );
+    if stated.trim() != expected {
+        problems.push(format!(
+            "the counts line should read\n{expected}\nbut is\n{stated}"
+        ));
+    }
+    assert!(
+        problems.is_empty(),
+        "docs/validation.md:\n{}",
+        problems.join("\n")
+    );
+}
+
+#[test]
+fn the_rules_themselves() {
+    assert_eq!(cells(r"| a | b \| c | `x` |"), ["a", "b | c", "`x`"]);
+    assert!(glob("blair_*", "blair_mean_pressure"));
+    assert!(glob("*prandtl*", "steady_lift_tends_to_prandtl_glauert"));
+    assert!(!glob("blair_*", "not_blair"));
+    assert_eq!(
+        functions("fn a() {}\n pub fn b<T>()\nfn_c(); fn d ()"),
+        ["a", "b"]
+    );
+    assert!(is_citation("flutter::tests::vg_and_pk_agree"));
+    assert!(!is_citation("make test-slurm") && !is_citation(".ci/run"));
+}
