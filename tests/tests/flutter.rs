@@ -51,7 +51,7 @@ fn flutter_hodges_json() {
     assert!(v["searched_range"]["reduced_frequency"].is_array());
 }
 
-/// p-k with hysteretic damping gives the V-g flutter point (1e-8: both refined to 1e-11).
+/// p-k with hysteretic damping gives the V-g flutter point (1e-10: both refined to 1e-11).
 #[test]
 fn flutter_pk_matches_vg() {
     let vg = run_json(&["flutter", HODGES, "--json"]);
@@ -59,7 +59,7 @@ fn flutter_pk_matches_vg() {
     assert_eq!(pk["method"], "pk");
     let a = vg["flutter"]["speed"].as_f64().unwrap();
     let b = pk["flutter"]["speed"].as_f64().unwrap();
-    assert!((a - b).abs() < 1e-8 * a, "{a} vs {b}");
+    assert!((a - b).abs() < 1e-10 * a, "{a} vs {b}");
     assert!(pk["branches"][0]["points"][0]["damping"].is_f64());
 }
 

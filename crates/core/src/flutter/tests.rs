@@ -75,9 +75,10 @@ fn rel(a: f64, b: f64) -> f64 {
 /// With the structural damping treated alike (hysteretic `(1 + ig_s)GK` in both), a
 /// neutral p-k root `p = iω` satisfies the V-g equation with `g = g_s`: the two flutter
 /// points coincide up to the root-finding tolerances (1e-11 relative in k and U).
-/// Measured: 2e-13 (Hodges, g_s = 0), 4e-15 (rigid K_α = 2400, DLM, g_s = 0.01), 2e-15
-/// (flexible K_α = 2400), 3e-13 (rigid K_α = 200, flutter at 596.5 m/s beyond divergence);
-/// 1e-8 bounds the propagated iteration errors. Speeds: 50 steps up to 1.25 × max(U_F,
+/// Measured: 1.6e-13 (Hodges, g_s = 0), 6e-15 (rigid K_α = 2400, DLM, g_s = 0.01), 1.5e-15
+/// (flexible K_α = 2400), 1.5e-13 (rigid 800), 3.7e-13 (flexible 800), 3.7e-14 (rigid
+/// K_α = 200, flutter at 596.5 m/s beyond divergence); 1e-10, ten times the root-finding
+/// tolerance, bounds the propagated iteration errors. Speeds: 50 steps up to 1.25 × max(U_F,
 /// U_D), the CLI's default. With modal viscous damping instead p-k is 0.33 % (rigid) and
 /// 0.38 % (flexible) lower: the equivalent
 /// hysteretic damping of a viscous mode is 2ζω_f/ω_i, not 2ζ, and g_s = 0.01 moves the
@@ -127,9 +128,9 @@ fn vg_and_pk_agree() {
             pf.frequency_hz,
             rel(pf.speed, v.speed)
         );
-        assert!(rel(pf.speed, v.speed) < 1e-8);
-        assert!(rel(pf.frequency, v.frequency) < 1e-8);
-        assert!((pf.reduced_frequency - v.reduced_frequency).abs() < 1e-8);
+        assert!(rel(pf.speed, v.speed) < 1e-10);
+        assert!(rel(pf.frequency, v.frequency) < 1e-10);
+        assert!((pf.reduced_frequency - v.reduced_frequency).abs() < 1e-10);
         assert_eq!(pf.mode, v.mode);
         // p-k damping changes sign at the flutter speed on the fluttering branch (sweep
         // points 3 % away: next to the crossing the interpolated sweep may be on either side).
@@ -664,7 +665,7 @@ fn matched_mach_is_consistent() {
 
 /// The full-order (18-DOF) p-k with its 36×36 first-order roots: shift-invert keeps the
 /// flutter roots accurate although the high bending modes make ‖A‖ ~10⁸ larger. Same
-/// flutter point as the full-order V-g (measured 3e-11; 1e-8 as above).
+/// flutter point as the full-order V-g (measured 1.5e-11; 1e-10 as above).
 #[test]
 fn pk_full_order_matches_vg() {
     let airfoil = seed("flexible-ka2400");
@@ -682,7 +683,7 @@ fn pk_full_order_matches_vg() {
         pf.speed,
         rel(pf.speed, v.speed)
     );
-    assert!(rel(pf.speed, v.speed) < 1e-8);
+    assert!(rel(pf.speed, v.speed) < 1e-10);
     assert!(p
         .branches
         .iter()
@@ -691,7 +692,7 @@ fn pk_full_order_matches_vg() {
 
 /// Close frequencies (ω_h/ω_α = 0.95): no branch swapping — along every branch the
 /// frequency changes smoothly (< 10 % between neighbouring k of the 1.07-ratio grid) and
-/// V-g and p-k (tracked in speed, independently) agree to 1e-8.
+/// V-g and p-k (tracked in speed, independently) agree to 1e-10 (as in `vg_and_pk_agree`).
 #[test]
 fn close_frequencies_do_not_swap_branches() {
     let mut spec = model("typical-section-hodges");
@@ -716,7 +717,8 @@ fn close_frequencies_do_not_swap_branches() {
         "ω_h/ω_α = 0.95: V-g {} p-k {}",
         v.reduced_velocity, p.reduced_velocity
     );
-    assert!(rel(p.speed, v.speed) < 1e-8);
+    eprintln!("ω_h/ω_α = 0.95: V-g vs p-k {:.1e}", rel(p.speed, v.speed));
+    assert!(rel(p.speed, v.speed) < 1e-10);
 }
 
 /// Thickness study (seed Fig. 3) with one Q(k) table: the full-order Q depends on the
