@@ -107,7 +107,7 @@ mod tests {
     /// 7.1e-3 → 1.29e-3, flexible 1.4e-2 → 2.41e-3. Bounds 1.5× the measured optimum
     /// (2e-3, 3.6e-3: the fit is deterministic, the margin is for the simplex path under
     /// other floating-point environments) and an improvement of at least 3× over the
-    /// initial lags (measured 5.5×, 5.8×); the unoptimized fit fails both.
+    /// initial lags (measured 5.5×, 6.0×); the unoptimized fit fails both.
     #[test]
     fn rfa_on_seed_dlm_data() {
         for (kind, bound) in [("rigid", 2e-3), ("flexible", 3.6e-3)] {
