@@ -119,3 +119,33 @@ fn exact_flow_matches_verner_on_the_seed_cases() {
     eprintln!("{explained} of 42 cases beyond 1e-8, each within Verner's own error");
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+/// The one `sweeps/ci.json` point where the two integrators' classes differ at their
+/// defaults: rigid K_α = 2400, 190 m/s, α₀/s = 1, a bistable point (an offset equilibrium
+/// at α ≈ ±1.2 s and a limit cycle at 8.487 s). The exact flow gives the limit cycle;
+/// Verner lands on the equilibria at rtol 1e-8 (its default) and 1e-10, and on the same
+/// limit cycle at rtol 1e-12, where its amplitude agrees with the exact flow's to 1e-8
+/// (measured 2.2e-9: Verner's own error at that tolerance).
+#[test]
+fn bistable_ci_point_verner_converges_to_the_exact_flow() {
+    use crate::response::{respond, ResponseOptions};
+    use freeplay_classify::ResponseClass;
+    let airfoil = seed("rigid", 2400);
+    let ss = system(&airfoil, 190.0);
+    let run = |integrator, rtol| {
+        let options = ResponseOptions {
+            integrator,
+            rtol,
+            ..ResponseOptions::default()
+        };
+        respond(&airfoil, &ss, 1.0, &options).unwrap()
+    };
+    let exact = run(Integrator::Exact, 1e-8);
+    let coarse = run(Integrator::Verner, 1e-8);
+    let tight = run(Integrator::Verner, 1e-12);
+    assert_eq!(exact.class, Some(ResponseClass::Lco));
+    assert_eq!(coarse.class, Some(ResponseClass::Damped));
+    assert_eq!(tight.class, Some(ResponseClass::Lco));
+    let (a, b) = (exact.pitch_amplitude_ratio, tight.pitch_amplitude_ratio);
+    assert!((a - b).abs() < 1e-8 * a, "{a} vs {b}");
+}

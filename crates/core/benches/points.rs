@@ -1,0 +1,128 @@
+//! Per-point cost of the time domain on `sweeps/ci.json` (rigid K_α = 2400, 12 × 6 points,
+//! 2-s responses), exact propagator against Verner 6(5), one thread, and the floor: one
+//! matrix–vector product of the state size times the samples of a run.
+//!
+//! `cargo bench -p freeplay-core --bench points` (part of `make bench`). The ci grid pass is
+//! timed by hand (each point once per integrator, the same state spaces, classification
+//! included, as a sweep point runs); criterion times one LCO point and the product.
+
+use std::time::Instant;
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use freeplay_classify::ResponseClass;
+use freeplay_core::response::{respond, ResponseOptions};
+use freeplay_core::simulate::Integrator;
+use freeplay_core::statespace::StateSpace;
+use freeplay_core::{Airfoil, ModelSpec};
+use nalgebra::{SMatrix, SVector};
+
+fn ci_grid() -> (Airfoil, Vec<f64>, Vec<f64>) {
+    let dir = format!("{}/../../sweeps", env!("CARGO_MANIFEST_DIR"));
+    let spec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{dir}/ci.json")).unwrap()).unwrap();
+    let values = |axis: &str| -> Vec<f64> {
+        spec[axis]["values"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let model =
+        std::fs::read_to_string(format!("{dir}/{}", spec["model"].as_str().unwrap())).unwrap();
+    let airfoil = Airfoil::new(&ModelSpec::from_json(&model).unwrap()).unwrap();
+    (airfoil, values("velocity"), values("a0_ratio"))
+}
+
+/// Mean seconds per non-divergent point of the ci grid, and the classes.
+fn ci_pass(
+    airfoil: &Airfoil,
+    systems: &[StateSpace],
+    a0: &[f64],
+    integrator: Integrator,
+) -> (f64, usize, Vec<Option<ResponseClass>>) {
+    let options = ResponseOptions {
+        integrator,
+        ..ResponseOptions::default()
+    };
+    let (mut total, mut count, mut classes) = (0.0, 0, Vec::new());
+    for ss in systems {
+        for &r in a0 {
+            let start = Instant::now();
+            let response = respond(airfoil, ss, r, &options).unwrap();
+            let secs = start.elapsed().as_secs_f64();
+            if response.class != Some(ResponseClass::Divergent) {
+                total += secs;
+                count += 1;
+            }
+            classes.push(response.class);
+        }
+    }
+    (total / count as f64, count, classes)
+}
+
+fn bench(c: &mut Criterion) {
+    let (airfoil, velocities, a0) = ci_grid();
+    let rfa = airfoil.fit_rfa(0.0).unwrap();
+    let s = airfoil.spec.gap_rad();
+    let systems: Vec<StateSpace> = velocities
+        .iter()
+        .map(|&u| StateSpace::new(&airfoil, &rfa, u, s).unwrap())
+        .collect();
+    let n = systems[0].size();
+    let (exact, count, exact_classes) = ci_pass(&airfoil, &systems, &a0, Integrator::Exact);
+    let (verner, _, verner_classes) = ci_pass(&airfoil, &systems, &a0, Integrator::Verner);
+    let differ = exact_classes
+        .iter()
+        .zip(&verner_classes)
+        .filter(|(a, b)| a != b)
+        .count();
+    // The floor: one product with the 12 × 12 transition per sample (20 000 samples).
+    let m = SMatrix::<f64, 12, 12>::from_fn(|i, j| ((i * 7 + j * 3) % 11) as f64 * 0.01);
+    let x = SVector::<f64, 12>::from_fn(|i, _| i as f64);
+    let reps = 2_000_000;
+    let start = Instant::now();
+    let mut y = x;
+    for _ in 0..reps {
+        y = black_box(&m) * black_box(y) * 0.1;
+    }
+    black_box(y);
+    let matvec = start.elapsed().as_secs_f64() / reps as f64;
+    let floor = matvec * 20_000.0;
+    println!(
+        "bench points: ci.json, {count} non-divergent of {} points, state size {n}, one thread: \
+         exact {:.3} ms per point, Verner {:.1} ms per point, ratio {:.1}x; classes differ at {differ} points; \
+         floor (one {n}x{n} product {:.1} ns x 20000 samples) {:.3} ms",
+        exact_classes.len(),
+        exact * 1e3,
+        verner * 1e3,
+        verner / exact,
+        matvec * 1e9,
+        floor * 1e3
+    );
+    let ss = StateSpace::new(&airfoil, &rfa, 180.0, s).unwrap();
+    for integrator in [Integrator::Exact, Integrator::Verner] {
+        let options = ResponseOptions {
+            integrator,
+            ..ResponseOptions::default()
+        };
+        c.bench_function(
+            &format!("respond {} rigid ka2400 180 m/s a0/s 2", integrator.name()),
+            |b| {
+                b.iter(|| {
+                    respond(&airfoil, &ss, 2.0, &options)
+                        .unwrap()
+                        .pitch_amplitude_ratio
+                })
+            },
+        );
+    }
+    c.bench_function("matvec 12x12", |b| b.iter(|| black_box(&m) * black_box(x)));
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10);
+    targets = bench
+}
+criterion_main!(benches);
