@@ -100,6 +100,7 @@ fn bench(c: &mut Criterion) {
         matvec * 1e9,
         floor * 1e3
     );
+    full_order();
     let ss = StateSpace::new(&airfoil, &rfa, 180.0, s).unwrap();
     for integrator in [Integrator::Exact, Integrator::Verner] {
         let options = ResponseOptions {
@@ -118,6 +119,39 @@ fn bench(c: &mut Criterion) {
         );
     }
     c.bench_function("matvec 12x12", |b| b.iter(|| black_box(&m) * black_box(x)));
+}
+
+/// The full 18-DOF model (108 states), flexible K_α = 2400, 160 m/s, α₀/s = 2: the exact
+/// flow over the whole 2-s record against Verner over its first 0.01 s, scaled by 200 (the
+/// stiff Verner path's step size is stability-limited, so its cost is linear in time;
+/// its step count over 0.01 s is printed beside).
+fn full_order() {
+    use freeplay_core::simulate::{simulate, SimulationOptions};
+    let dir = format!("{}/../../sweeps/models", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(format!("{dir}/flexible-ka2400.json")).unwrap();
+    let airfoil = Airfoil::new(&ModelSpec::from_json(&text).unwrap())
+        .unwrap()
+        .full_order()
+        .unwrap();
+    let rfa = airfoil.fit_rfa(0.0).unwrap();
+    let s = airfoil.spec.gap_rad();
+    let ss = StateSpace::new(&airfoil, &rfa, 160.0, s).unwrap();
+    let x0 = ss.initial_state(&airfoil, 2.0 * s).unwrap();
+    let timed = |duration: f64, integrator: Integrator| {
+        let mut options = SimulationOptions::new(duration, 100.0 * s).unwrap();
+        options.integrator = integrator;
+        let start = Instant::now();
+        let run = simulate(&ss, &x0, &options).unwrap();
+        (start.elapsed().as_secs_f64(), run.stats.steps)
+    };
+    let (exact, exact_steps) = timed(2.0, Integrator::Exact);
+    let (verner, verner_steps) = timed(0.01, Integrator::Verner);
+    println!(
+        "bench points: full order (108 states), 2 s: exact {exact:.3} s ({exact_steps} intervals); \
+         Verner {verner:.3} s for 0.01 s ({verner_steps} steps) = {:.1} s for 2 s; ratio {:.0}x",
+        verner * 200.0,
+        verner * 200.0 / exact
+    );
 }
 
 criterion_group! {

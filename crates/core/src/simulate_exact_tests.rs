@@ -149,3 +149,29 @@ fn bistable_ci_point_verner_converges_to_the_exact_flow() {
     let (a, b) = (exact.pitch_amplitude_ratio, tight.pitch_amplitude_ratio);
     assert!((a - b).abs() < 1e-8 * a, "{a} vs {b}");
 }
+
+/// The full 18-DOF model (108 states, spectral-radius bound ≈ 1.3e6 1/s: the Verner path
+/// needs ≈ 2.6 million steps for 2 s) through the same response path: flexible K_α = 2400,
+/// 160 m/s, α₀/s = 2. The Verner full-order run (4 min 20 s, by hand, docs/validation.md)
+/// gave a symmetric period-1 LCO with max|α|/s = 13.3724 at 140.80 Hz; the exact flow must
+/// give the same class, period, amplitude to 1e-4 relative (the printed digits) and
+/// frequency to 0.01 Hz, with samples on the reduced path's grid.
+#[test]
+fn full_order_response_matches_the_verner_full_order_run() {
+    use crate::response::{respond, ResponseOptions};
+    use freeplay_classify::ResponseClass;
+    let airfoil = seed("flexible", 2400).full_order().unwrap();
+    let ss = system(&airfoil, 160.0);
+    assert_eq!(ss.size(), 108);
+    let r = respond(&airfoil, &ss, 2.0, &ResponseOptions::default()).unwrap();
+    eprintln!(
+        "full order: {:?} period {:?} max|α|/s {:.6} at {:?} Hz; {:?}",
+        r.class, r.period, r.pitch_amplitude_ratio, r.frequency_hz, r.simulation.stats
+    );
+    assert_eq!(r.class, Some(ResponseClass::Lco), "{}", r.note);
+    assert_eq!(r.period, Some(1));
+    assert!((r.pitch_amplitude_ratio - 13.3724).abs() < 1e-4 * 13.3724);
+    assert!((r.frequency_hz.unwrap() - 140.80).abs() < 0.01);
+    assert_eq!(r.simulation.samples.len(), 20_001);
+    assert!((r.simulation.samples[20_000].t - 2.0).abs() < 1e-12);
+}
