@@ -291,8 +291,16 @@ impl<O: ExactObserver<N>, const N: usize> Run<'_, O, N> {
                 self.advance_tangents(band, piece);
                 return Ok(Flowed::Continue);
             };
-            let degree = flow.degree_for(tau);
-            let xs = taylor(&r.a, &r.b, &self.x, tau, degree);
+            // The state at the crossing from the nearer end of the piece (the series
+            // runs backwards from the end state as well): a shorter step, fewer terms.
+            let back = delta - tau;
+            let (from, step) = if back < tau {
+                (&xb, -back)
+            } else {
+                (&self.x, tau)
+            };
+            let degree = flow.degree_for(step);
+            let xs = taylor(&r.a, &r.b, from, step, degree);
             self.stats.rhs_evaluations += degree;
             self.advance_tangents(band, Piece::Taylor(tau));
             self.time_in_band[index(band)] += tau;
