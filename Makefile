@@ -1,6 +1,7 @@
 # freeplay — common tasks. `make run` and `make test` are the two set-up commands.
 CARGO ?= cargo
-BIN := target/release/freeplay
+# The binary wherever cargo puts it (CARGO_TARGET_DIR respected).
+BIN := $(or $(CARGO_TARGET_DIR),target)/release/freeplay
 
 .PHONY: all build run test test-slurm bench fmt lint paper clean
 

@@ -629,7 +629,7 @@ mod tests {
         }
     }
 
-    /// PHYSICS.md: above some speed the gap is statically unstable and the rigid section
+    /// docs/physics.md: above some speed the gap is statically unstable and the rigid section
     /// settles just outside it at α* = K_α·s/(K_α − q·c²·c_m,α) (c_m,α the steady moment
     /// slope about the EA, here the DLM's, which the RFA reproduces exactly at k = 0; plunge
     /// carries no steady aerodynamic moment). The damped response must end there: 1e-6

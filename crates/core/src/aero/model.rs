@@ -250,7 +250,7 @@ mod tests {
         }
     }
 
-    /// The sign trap of PHYSICS.md: the real part of c_l,α falls with k at small k, as C(k)
+    /// The sign trap (docs/physics.md): the real part of c_l,α falls with k at small k, as C(k)
     /// does (Re C: 1 → 0.83 at k = 0.1).
     #[test]
     fn dlm_real_lift_falls_with_k() {

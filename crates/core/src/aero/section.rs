@@ -3,7 +3,7 @@
 use nalgebra::Matrix2;
 use num_complex::Complex64;
 
-/// Section lift and moment coefficients of harmonic rigid motion (PHYSICS.md conventions):
+/// Section lift and moment coefficients of harmonic rigid motion (docs/physics.md conventions):
 /// `c_l = L/(q c)`, `c_m = M/(q c²)` (moment about the EA, nose up), per unit pitch
 /// amplitude (rad) or per unit heave amplitude in semichords (`h/b`, positive down).
 #[derive(Debug, Clone, Copy, PartialEq)]
