@@ -16,6 +16,7 @@
 
 pub mod aero;
 pub mod airfoil;
+pub mod continuation;
 pub mod error;
 pub mod flutter;
 pub mod freeplay;

@@ -1,0 +1,71 @@
+//! Periodic orbits of the freeplay system by multiple shooting on its exact segment flows,
+//! their Floquet multipliers, and their continuation in airspeed.
+//!
+//! A periodic orbit is a sequence of segments, each inside one region `r_k` (upper `U`,
+//! gap `G`, lower `L`) for a time `τ_k`, joined on the band edges `α = ±s`. Inside a region
+//! the flow is affine and closed-form, `y_k = Φ_k(τ_k) x_k + Γ_k(τ_k)` (the exponential of
+//! the augmented matrix, as the exact propagator uses). With the segment start states
+//! `x_0 … x_{S−1}` and durations `τ_0 … τ_{S−1}` as unknowns, the orbit solves
+//!
+//! * continuity: `y_k − x_{k+1} = 0` (`x_S ≡ x_0`), `S·n` equations;
+//! * switching: `c·y_k = ±s` at the `S − 1` interior junctions (the edge between `r_k` and
+//!   `r_{k+1}`);
+//! * phase: `α̇(x_0) = 0` — the orbit starts at a pitch maximum, inside a region, so the
+//!   last segment's end is not a switching point.
+//!
+//! That is `S(n + 1)` equations in `S(n + 1)` unknowns, with the analytic Jacobian
+//! `∂y_k/∂x_k = Φ_k`, `∂y_k/∂τ_k = A_k y_k + b_k` (the vector field at the segment's end);
+//! the airspeed enters through `A_r(U)`, `b_r(U)` and is differentiated by central
+//! differences. Newton's method corrects an orbit at fixed airspeed ([`correct`]);
+//! pseudo-arclength continuation follows it in airspeed through folds ([`follow`]).
+//!
+//! **Floquet multipliers.** The monodromy matrix is `M = Φ_{S−1} ⋯ Φ_1 Φ_0`. No saltation
+//! matrix appears at the junctions because the freeplay moment `K_α(α ∓ s)` vanishes on
+//! `α = ±s`: the fields of the two regions agree there, so the saltation matrix
+//! `I + (f_{k+1} − f_k)∇gᵀ/(∇g·f_k)` is the identity. One multiplier is 1 (the phase
+//! direction); the orbit is stable when all others lie inside the unit circle.
+
+mod branch;
+mod orbit;
+mod start;
+
+#[cfg(test)]
+mod tests;
+
+pub use branch::{follow, Branch, BranchPoint, ContinuationOptions, Fold};
+pub use orbit::{correct, monodromy, multipliers, summarize, Orbit, OrbitSummary, Segment};
+pub use start::orbit_from_run;
+
+use thiserror::Error;
+
+/// Errors of orbit correction and continuation.
+#[derive(Debug, Error)]
+pub enum ContinuationError {
+    /// Building the system failed.
+    #[error(transparent)]
+    Model(#[from] crate::ModelError),
+    /// Simulating the starting response failed.
+    #[error(transparent)]
+    Simulation(#[from] crate::simulate::SimulationError),
+    /// The starting response did not settle on a periodic orbit.
+    #[error("no periodic orbit to start from: {0}")]
+    NoOrbit(String),
+    /// Newton's method did not converge.
+    #[error("Newton's method did not converge at U = {velocity} m/s: residual {residual:e} after {iterations} iterations")]
+    NotConverged {
+        /// Airspeed, m/s.
+        velocity: f64,
+        /// Final scaled residual.
+        residual: f64,
+        /// Iterations taken.
+        iterations: usize,
+    },
+    /// An option is out of range.
+    #[error("{field} {problem}")]
+    Option {
+        /// The option.
+        field: &'static str,
+        /// What is wrong.
+        problem: String,
+    },
+}

@@ -1,0 +1,310 @@
+//! One periodic orbit: segments, the shooting residual and Jacobian, Newton's method and the
+//! Floquet multipliers.
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+use super::ContinuationError;
+use crate::aero::RationalApproximation;
+use crate::simulate::{simulate, SimulationOptions};
+use crate::statespace::{Region, StateSpace};
+use crate::Airfoil;
+
+/// One segment of an orbit: a region and the time spent in it, s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// The region.
+    pub region: Region,
+    /// Duration, s.
+    pub duration: f64,
+}
+
+/// A periodic orbit at one airspeed: its segments and their start states (the first is the
+/// orbit's start, a pitch maximum), in the state order of `freeplay model --export`.
+#[derive(Debug, Clone)]
+pub struct Orbit {
+    /// Airspeed, m/s.
+    pub velocity: f64,
+    /// Segments in time order.
+    pub segments: Vec<Segment>,
+    /// State at the start of every segment.
+    pub starts: Vec<DVector<f64>>,
+}
+
+/// What a user reads off an orbit.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct OrbitSummary {
+    /// Airspeed, m/s.
+    pub velocity: f64,
+    /// Period, s.
+    pub period: f64,
+    /// 1/period, Hz.
+    pub frequency_hz: f64,
+    /// max |α| / s over the orbit.
+    pub pitch_amplitude_ratio: f64,
+    /// min α / s over the orbit.
+    pub min_alpha_ratio: f64,
+    /// Regions in order, e.g. `U G L G` (the last segment joins the first).
+    pub signature: String,
+    /// Floquet multipliers `[re, im]`, the trivial one (closest to 1) first.
+    pub multipliers: Vec<[f64; 2]>,
+    /// All non-trivial multipliers inside the unit circle.
+    pub stable: bool,
+    /// Largest modulus of the non-trivial multipliers.
+    pub max_multiplier_modulus: f64,
+    /// The orbit's start state.
+    pub state: Vec<f64>,
+}
+
+impl Orbit {
+    /// Period, s.
+    pub fn period(&self) -> f64 {
+        self.segments.iter().map(|s| s.duration).sum()
+    }
+
+    /// Regions in order, with the wrap-around segment (same region as the first) merged.
+    pub fn signature(&self) -> String {
+        let letter = |r: Region| match r {
+            Region::Upper => "U",
+            Region::Gap => "G",
+            Region::Lower => "L",
+        };
+        let mut regions: Vec<Region> = self.segments.iter().map(|s| s.region).collect();
+        if regions.len() > 1 && regions.first() == regions.last() {
+            regions.pop();
+        }
+        regions
+            .into_iter()
+            .map(letter)
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// The unknowns `[x_0 … x_{S−1}, τ_0 … τ_{S−1}]`.
+    pub(crate) fn unknowns(&self) -> DVector<f64> {
+        let n = self.starts[0].len();
+        let s = self.segments.len();
+        let mut z = DVector::zeros(s * (n + 1));
+        for (k, x) in self.starts.iter().enumerate() {
+            z.rows_mut(k * n, n).copy_from(x);
+        }
+        for (k, seg) in self.segments.iter().enumerate() {
+            z[s * n + k] = seg.duration;
+        }
+        z
+    }
+
+    /// The orbit with unknowns `z` (same segment regions) at `velocity`.
+    pub(crate) fn with_unknowns(&self, z: &DVector<f64>, velocity: f64) -> Orbit {
+        let n = self.starts[0].len();
+        let s = self.segments.len();
+        Orbit {
+            velocity,
+            segments: self
+                .segments
+                .iter()
+                .enumerate()
+                .map(|(k, seg)| Segment {
+                    region: seg.region,
+                    duration: z[s * n + k],
+                })
+                .collect(),
+            starts: (0..s).map(|k| z.rows(k * n, n).into_owned()).collect(),
+        }
+    }
+}
+
+/// `(Φ, Γ)` of `region` over `tau`: `exp(τ[[A, b], [0, 0]])`.
+pub(crate) fn segment_flow(
+    ss: &StateSpace,
+    region: Region,
+    tau: f64,
+) -> (DMatrix<f64>, DVector<f64>) {
+    let (a, b) = ss.region(region);
+    let n = a.nrows();
+    let mut m = DMatrix::zeros(n + 1, n + 1);
+    m.view_mut((0, 0), (n, n)).copy_from(&(a * tau));
+    m.view_mut((0, n), (n, 1)).copy_from(&(b * tau));
+    let e = m.exp();
+    (
+        e.view((0, 0), (n, n)).into_owned(),
+        e.view((0, n), (n, 1)).column(0).into_owned(),
+    )
+}
+
+/// The band edge between two neighbouring regions: `+s` next to the upper region, `−s`
+/// next to the lower one.
+fn edge(a: Region, b: Region, gap: f64) -> f64 {
+    if a == Region::Upper || b == Region::Upper {
+        gap
+    } else {
+        -gap
+    }
+}
+
+/// The shooting residual of `orbit` on `ss` and, when asked, its Jacobian in the unknowns
+/// `[x_0 … x_{S−1}, τ_0 … τ_{S−1}]`.
+pub(crate) fn residual(
+    ss: &StateSpace,
+    orbit: &Orbit,
+    jacobian: bool,
+) -> (DVector<f64>, Option<DMatrix<f64>>) {
+    let n = ss.size();
+    let s = orbit.segments.len();
+    let m = s * (n + 1);
+    let mut r = DVector::zeros(m);
+    let mut j = jacobian.then(|| DMatrix::zeros(m, m));
+    let c = &ss.outputs.alpha;
+    for (k, seg) in orbit.segments.iter().enumerate() {
+        let (phi, gamma) = segment_flow(ss, seg.region, seg.duration);
+        let x = &orbit.starts[k];
+        let y = &phi * x + &gamma;
+        let next = (k + 1) % s;
+        r.rows_mut(k * n, n).copy_from(&(&y - &orbit.starts[next]));
+        let (a, b) = ss.region(seg.region);
+        let field = &a * &y + &b;
+        if let Some(j) = j.as_mut() {
+            j.view_mut((k * n, k * n), (n, n)).copy_from(&phi);
+            for i in 0..n {
+                j[(k * n + i, next * n + i)] -= 1.0;
+            }
+            j.view_mut((k * n, s * n + k), (n, 1)).copy_from(&field);
+        }
+        if k + 1 < s {
+            let row = s * n + k;
+            r[row] = c.dot(&y) - edge(seg.region, orbit.segments[k + 1].region, ss.gap);
+            if let Some(j) = j.as_mut() {
+                let dx = phi.transpose() * c;
+                for i in 0..n {
+                    j[(row, k * n + i)] = dx[i];
+                }
+                j[(row, s * n + k)] = c.dot(&field);
+            }
+        }
+    }
+    let phase = m - 1;
+    r[phase] = ss.outputs.alpha_dot.dot(&orbit.starts[0]);
+    if let Some(j) = j.as_mut() {
+        for i in 0..n {
+            j[(phase, i)] = ss.outputs.alpha_dot[i];
+        }
+    }
+    (r, j)
+}
+
+/// Scale of the residual: the largest state component.
+pub(crate) fn scale(orbit: &Orbit) -> f64 {
+    orbit.starts[0].amax().max(f64::MIN_POSITIVE)
+}
+
+/// Newton's method on the shooting equations at fixed airspeed: corrects `orbit` until the
+/// residual is below `1e-12` of the state's scale (quadratic convergence: 3–5 iterations
+/// from a time-domain guess).
+pub fn correct(ss: &StateSpace, orbit: &Orbit) -> Result<Orbit, ContinuationError> {
+    let mut current = orbit.clone();
+    let tolerance = 1e-12 * scale(orbit);
+    let mut norm = f64::INFINITY;
+    for iteration in 0..30 {
+        let (r, j) = residual(ss, &current, true);
+        norm = r.amax();
+        if norm <= tolerance {
+            return Ok(current);
+        }
+        let Some(step) = j.unwrap().lu().solve(&(-&r)) else {
+            break;
+        };
+        let z = current.unknowns() + step;
+        let next = current.with_unknowns(&z, current.velocity);
+        if next
+            .segments
+            .iter()
+            .any(|s| s.duration.is_nan() || s.duration <= 0.0)
+        {
+            return Err(ContinuationError::NotConverged {
+                velocity: current.velocity,
+                residual: norm,
+                iterations: iteration + 1,
+            });
+        }
+        current = next;
+    }
+    Err(ContinuationError::NotConverged {
+        velocity: current.velocity,
+        residual: norm,
+        iterations: 30,
+    })
+}
+
+/// The monodromy matrix `Φ_{S−1} ⋯ Φ_0` of `orbit` on `ss`.
+pub fn monodromy(ss: &StateSpace, orbit: &Orbit) -> DMatrix<f64> {
+    let n = ss.size();
+    let mut m = DMatrix::identity(n, n);
+    for seg in &orbit.segments {
+        let (phi, _) = segment_flow(ss, seg.region, seg.duration);
+        m = phi * m;
+    }
+    m
+}
+
+/// Floquet multipliers of `orbit`, the trivial one (closest to 1) first.
+pub fn multipliers(ss: &StateSpace, orbit: &Orbit) -> Vec<Complex64> {
+    let mut mu: Vec<Complex64> = monodromy(ss, orbit)
+        .complex_eigenvalues()
+        .iter()
+        .copied()
+        .collect();
+    if let Some(i) = (0..mu.len()).min_by(|&a, &b| {
+        (mu[a] - 1.0)
+            .norm()
+            .partial_cmp(&(mu[b] - 1.0).norm())
+            .unwrap()
+    }) {
+        mu.swap(0, i);
+    }
+    mu
+}
+
+/// The summary of a corrected orbit: period, extremes of α (located to round-off by the
+/// exact propagator over one period), signature, multipliers and stability.
+pub fn summarize(ss: &StateSpace, orbit: &Orbit) -> Result<OrbitSummary, ContinuationError> {
+    let period = orbit.period();
+    let x0 = &orbit.starts[0];
+    let mut options = SimulationOptions::new(period, 1e6 * ss.gap.max(1e-3))?;
+    options.output_interval = period / 64.0;
+    let sim = simulate(ss, x0, &options)?;
+    let alpha0 = ss.outputs.alpha.dot(x0);
+    let (lo, hi) = sim
+        .poincare
+        .iter()
+        .map(|p| p.alpha)
+        .chain(sim.samples.iter().map(|p| p.alpha))
+        .fold((alpha0, alpha0), |(lo, hi), a| (lo.min(a), hi.max(a)));
+    let mu = multipliers(ss, orbit);
+    let max_modulus = mu.iter().skip(1).map(|m| m.norm()).fold(0.0, f64::max);
+    Ok(OrbitSummary {
+        velocity: orbit.velocity,
+        period,
+        frequency_hz: 1.0 / period,
+        pitch_amplitude_ratio: lo.abs().max(hi.abs()) / ss.gap,
+        min_alpha_ratio: lo / ss.gap,
+        signature: orbit.signature(),
+        multipliers: mu.iter().map(|m| [m.re, m.im]).collect(),
+        stable: max_modulus < 1.0,
+        max_multiplier_modulus: max_modulus,
+        state: x0.iter().copied().collect(),
+    })
+}
+
+/// The state space of `airfoil` at `velocity` with the model's gap.
+pub(crate) fn system_at(
+    airfoil: &Airfoil,
+    rfa: &RationalApproximation,
+    velocity: f64,
+) -> Result<StateSpace, ContinuationError> {
+    Ok(StateSpace::new(
+        airfoil,
+        rfa,
+        velocity,
+        airfoil.spec.gap_rad(),
+    )?)
+}

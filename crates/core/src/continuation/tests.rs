@@ -1,0 +1,142 @@
+//! Orbits, multipliers and branches of the rigid K_α = 2400 seed section.
+
+use super::*;
+use crate::continuation::orbit::system_at;
+use crate::response::{respond, ResponseOptions};
+use crate::simulate::{simulate, Integrator, SimulationOptions};
+use crate::test_support::seed;
+
+/// Integrate `x0` over `duration` with Verner at rtol 1e-12.
+fn verner(
+    ss: &crate::statespace::StateSpace,
+    x0: &nalgebra::DVector<f64>,
+    duration: f64,
+) -> nalgebra::DVector<f64> {
+    let mut o = SimulationOptions::new(duration, 1.0).unwrap();
+    o.integrator = Integrator::Verner;
+    o.rtol = 1e-12;
+    o.atol_ratio = 1e-14;
+    o.output_interval = duration / 4.0;
+    simulate(ss, x0, &o).unwrap().final_state
+}
+
+/// Stable orbits from the time domain (α₀/s = 5, the default 2-s record) at 160, 180 and
+/// 200 m/s, corrected by Newton: each closes — Verner at rtol 1e-12 from its start state
+/// over its period returns to it within 1e-7 of the state's size — and its max|α|/s equals
+/// the long-time response's (the largest located α̇ = 0 point of a 4-s record after 3 s)
+/// to 1e-6 relative; its signature is the symmetric U G L G.
+#[test]
+fn orbits_close_and_equal_the_time_domain_lco() {
+    let airfoil = seed("rigid", 2400);
+    let rfa = airfoil.fit_rfa(0.0).unwrap();
+    for u in [160.0, 180.0, 200.0] {
+        let orbit = orbit_from_run(&airfoil, &rfa, u, 5.0, &ResponseOptions::default()).unwrap();
+        let ss = system_at(&airfoil, &rfa, u).unwrap();
+        let summary = summarize(&ss, &orbit).unwrap();
+        let x0 = &orbit.starts[0];
+        let back = verner(&ss, x0, orbit.period());
+        let closure = (&back - x0).amax() / x0.amax();
+        let long = respond(
+            &airfoil,
+            &ss,
+            5.0,
+            &ResponseOptions {
+                duration: 4.0,
+                transient: 3.0,
+                ..ResponseOptions::default()
+            },
+        )
+        .unwrap();
+        let time_domain = long
+            .simulation
+            .poincare
+            .iter()
+            .filter(|p| p.t > 3.0)
+            .map(|p| p.alpha.abs())
+            .fold(0.0, f64::max)
+            / ss.gap;
+        eprintln!(
+            "{u} m/s: {} period {:.6e} s, max|α|/s {:.8} (time domain {time_domain:.8}), closure {closure:.2e}, \
+             stable {}, max |μ| {:.6}",
+            summary.signature, summary.period, summary.pitch_amplitude_ratio, summary.stable, summary.max_multiplier_modulus
+        );
+        assert_eq!(summary.signature, "U G L G");
+        assert!(summary.stable);
+        assert!(closure < 1e-7, "{closure:e}");
+        assert!(
+            (summary.pitch_amplitude_ratio - time_domain).abs() < 1e-6 * time_domain,
+            "{} vs {time_domain}",
+            summary.pitch_amplitude_ratio
+        );
+    }
+}
+
+/// The Floquet multipliers against a finite-difference monodromy of the Verner flow
+/// (central differences of Verner at rtol 1e-12 over the orbit's period, ε = 1e-6 of the
+/// state's size: truncation ~ε², rounding ~1e-12/ε): the matrices agree to 1e-5 of their
+/// size, and one multiplier equals 1 to 1e-9 (the phase direction).
+#[test]
+fn multipliers_match_a_finite_difference_monodromy() {
+    let airfoil = seed("rigid", 2400);
+    let rfa = airfoil.fit_rfa(0.0).unwrap();
+    let orbit = orbit_from_run(&airfoil, &rfa, 180.0, 5.0, &ResponseOptions::default()).unwrap();
+    let ss = system_at(&airfoil, &rfa, 180.0).unwrap();
+    let m = monodromy(&ss, &orbit);
+    let x0 = &orbit.starts[0];
+    let n = x0.len();
+    let mut fd = nalgebra::DMatrix::zeros(n, n);
+    let period = orbit.period();
+    for i in 0..n {
+        let eps = 1e-6 * x0.amax();
+        let mut p = x0.clone();
+        p[i] += eps;
+        let mut q = x0.clone();
+        q[i] -= eps;
+        let col = (verner(&ss, &p, period) - verner(&ss, &q, period)) / (2.0 * eps);
+        fd.column_mut(i).copy_from(&col);
+    }
+    let difference = (&fd - &m).amax() / m.amax();
+    let mu = multipliers(&ss, &orbit);
+    eprintln!(
+        "monodromy vs finite differences: {difference:.2e}; trivial multiplier {:?}; |μ| {:?}",
+        mu[0],
+        mu.iter().map(|m| m.norm()).collect::<Vec<_>>()
+    );
+    assert!(difference < 1e-5, "{difference:e}");
+    assert!((mu[0] - 1.0).norm() < 1e-9, "{:?}", mu[0]);
+}
+
+/// The K_α = 2400 branch continued from the 180 m/s LCO in 120 … 240 m/s: the stable branch
+/// turns at a fold onto an unstable branch (the hysteresis band's lower edge); printed with
+/// the describing function's minimum (148.4 m/s) for comparison.
+#[test]
+fn the_lco_branch_has_a_fold() {
+    let airfoil = seed("rigid", 2400);
+    let rfa = airfoil.fit_rfa(0.0).unwrap();
+    let orbit = orbit_from_run(&airfoil, &rfa, 180.0, 5.0, &ResponseOptions::default()).unwrap();
+    let options = ContinuationOptions {
+        speed_range: (120.0, 240.0),
+        max_points: 150,
+        ..ContinuationOptions::default()
+    };
+    let branch = follow(&airfoil, &rfa, &orbit, &options).unwrap();
+    for p in branch.points.iter().step_by(5) {
+        eprintln!(
+            "{:4} U {:.4} A/s {:.5} f {:.3} stable {} |μ| {:.5} {:?}",
+            p.point,
+            p.summary.velocity,
+            p.summary.pitch_amplitude_ratio,
+            p.summary.frequency_hz,
+            p.summary.stable,
+            p.summary.max_multiplier_modulus,
+            p.bifurcation
+        );
+    }
+    eprintln!(
+        "folds {:?}; stops {:?}; lowest {:?}",
+        branch.folds,
+        branch.stops,
+        branch.lowest_speed()
+    );
+    assert_eq!(branch.folds.len(), 1, "{:?}", branch.folds);
+}
