@@ -140,3 +140,46 @@ fn the_lco_branch_has_a_fold() {
     );
     assert_eq!(branch.folds.len(), 1, "{:?}", branch.folds);
 }
+
+/// The fold against brute force: a follow-down sweep (each 2-s response started from the
+/// previous speed's final state, as `"follow": "down"` sweeps do) keeps the LCO down to some
+/// speed and decays below it. In 0.1 m/s steps from 160 m/s it keeps the LCO to 148.7 and
+/// decays at 148.6, 0.016 m/s above the fold (148.584): near a fold the unstable cycle lies
+/// close to the stable one, so a 0.1-m/s step can leave the stable cycle's basin before the
+/// cycle itself disappears. Refined in 0.01 m/s steps from 148.7 the bracket is
+/// (148.58, 148.59], and the continued fold must lie in it. (The describing function's
+/// minimum is 148.41 m/s at A/s = 2.37; the fold's amplitude is 2.42.)
+#[test]
+fn the_fold_lies_in_the_follow_down_bracket() {
+    use crate::response::respond_from;
+    use freeplay_classify::ResponseClass;
+    let airfoil = seed("rigid", 2400);
+    let rfa = airfoil.fit_rfa(0.0).unwrap();
+    let orbit = orbit_from_run(&airfoil, &rfa, 160.0, 5.0, &ResponseOptions::default()).unwrap();
+    let options = ContinuationOptions {
+        speed_range: (140.0, 165.0),
+        max_points: 80,
+        ..ContinuationOptions::default()
+    };
+    let fold = follow(&airfoil, &rfa, &orbit, &options).unwrap().folds[0].velocity;
+    // Follow down from `u0` in steps of `du`: (last speed with an LCO, its state, first
+    // speed without).
+    let down = |u0: f64, x0: &nalgebra::DVector<f64>, du: f64| {
+        let mut x = x0.clone();
+        for i in 0..200 {
+            let u = u0 - du * i as f64;
+            let ss = system_at(&airfoil, &rfa, u).unwrap();
+            let r = respond_from(&ss, &x, ss.gap, &ResponseOptions::default()).unwrap();
+            if r.class != Some(ResponseClass::Lco) {
+                return (u + du, x, u);
+            }
+            x = r.simulation.final_state.clone();
+        }
+        panic!("no decay");
+    };
+    let (coarse_hi, x_hi, coarse_lo) = down(160.0, &orbit.starts[0], 0.1);
+    let (hi, _, lo) = down(coarse_hi, &x_hi, 0.01);
+    eprintln!("follow-down 0.1 m/s: LCO to {coarse_hi:.2}, decays at {coarse_lo:.2}; 0.01 m/s from there: LCO to {hi:.2}, decays at {lo:.2}");
+    eprintln!("fold {fold:.4} m/s in ({lo:.2}, {hi:.2}]?");
+    assert!(fold > lo && fold <= hi + 1e-9, "{fold} not in ({lo}, {hi}]");
+}
