@@ -31,11 +31,14 @@ enum Command {
     Flutter(commands::flutter::Args),
     /// Describing-function limit-cycle speeds and frequencies against amplitude.
     Lco(commands::lco::Args),
+    /// Limit-cycle branches by continuation: folds, stability (Floquet multipliers).
+    Continue(commands::continuation::Args),
     /// Frequencies and flutter/divergence speeds against pitch stiffness or thickness.
     Study(commands::study::Args),
     /// Classify a measured or simulated signal from a CSV file.
     Classify(commands::classify::Args),
-    /// Time response from the seed's initial condition (Verner 6(5), exact switching).
+    /// Time response from the seed's initial condition (exact piecewise-affine flow, or
+    /// Verner 6(5)).
     Simulate(commands::simulate::Args),
     /// Export the piecewise-linear state-space system at one airspeed as JSON.
     Model(commands::model::Args),
@@ -64,6 +67,7 @@ fn main() -> ExitCode {
         Command::Aero(args) => commands::aero::run(&args),
         Command::Flutter(args) => commands::flutter::run(&args),
         Command::Lco(args) => commands::lco::run(&args),
+        Command::Continue(args) => commands::continuation::run(&args),
         Command::Study(args) => commands::study::run(&args),
         Command::Classify(args) => commands::classify::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),

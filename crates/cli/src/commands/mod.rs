@@ -3,6 +3,7 @@
 pub mod aero;
 pub mod classify;
 pub mod cluster;
+pub mod continuation;
 pub mod flutter;
 pub mod lco;
 pub mod model;
