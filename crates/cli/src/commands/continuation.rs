@@ -108,20 +108,10 @@ pub fn run(args: &Args) -> Result<()> {
                 v
             })
             .collect();
-        let bifurcations: Vec<_> = branch
-            .points
-            .iter()
-            .filter_map(|p| {
-                p.bifurcation.map(|kind| {
-                    json!({"kind": kind, "velocity": p.summary.velocity,
-                           "pitch_amplitude_ratio": p.summary.pitch_amplitude_ratio})
-                })
-            })
-            .collect();
         let out = json!({
             "points": points,
             "folds": branch.folds,
-            "bifurcations": bifurcations,
+            "bifurcations": branch.bifurcations,
             "lowest_lco_speed": branch.lowest_speed(),
             "stops": branch.stops,
         });
@@ -143,10 +133,10 @@ pub fn run(args: &Args) -> Result<()> {
             p.bifurcation.map_or(String::new(), |b| format!("  <- {b}"))
         );
     }
-    for f in &branch.folds {
+    for b in &branch.bifurcations {
         println!(
-            "fold at {:.4} m/s, max|α|/s {:.4}",
-            f.velocity, f.pitch_amplitude_ratio
+            "{} at {:.4} m/s, max|α|/s {:.4}",
+            b.kind, b.velocity, b.pitch_amplitude_ratio
         );
     }
     if let Some(low) = branch.lowest_speed() {

@@ -77,6 +77,20 @@ pub struct Fold {
     pub pitch_amplitude_ratio: f64,
 }
 
+/// A bifurcation located between two points of a branch.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Bifurcation {
+    /// `fold` (turning point in airspeed), `period_doubling` (a real multiplier through −1),
+    /// `neimark_sacker` (a complex pair through the unit circle) or `branch_point` (a real
+    /// multiplier through +1 without a turn: symmetry breaking).
+    pub kind: &'static str,
+    /// Airspeed, m/s: the fold's parabola vertex, else where the crossing multiplier's
+    /// modulus reaches 1 (linear interpolation between the two points).
+    pub velocity: f64,
+    /// max |α| / s there (interpolated the same way).
+    pub pitch_amplitude_ratio: f64,
+}
+
 /// One point of a branch.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct BranchPoint {
@@ -85,8 +99,7 @@ pub struct BranchPoint {
     /// The orbit.
     #[serde(flatten)]
     pub summary: OrbitSummary,
-    /// `fold` at the point nearest a turning point, `stability_change` where the number of
-    /// multipliers outside the unit circle changes, else `None`.
+    /// The kind of a [`Bifurcation`] between this point and the previous one, else `None`.
     pub bifurcation: Option<&'static str>,
 }
 
@@ -97,6 +110,8 @@ pub struct Branch {
     pub points: Vec<BranchPoint>,
     /// Turning points in airspeed.
     pub folds: Vec<Fold>,
+    /// Every bifurcation found, folds included, in branch order.
+    pub bifurcations: Vec<Bifurcation>,
     /// Why each direction stopped.
     pub stops: Vec<String>,
 }
@@ -308,6 +323,7 @@ pub fn follow(
     ordered.extend(sides[0].iter().cloned());
     let start_index = sides[1].len() as i64;
     let mut folds = Vec::new();
+    let mut bifurcations = Vec::new();
     let mut points: Vec<BranchPoint> = ordered
         .iter()
         .enumerate()
@@ -348,15 +364,62 @@ pub fn follow(
             folds.push(fold);
             points[i].bifurcation = Some("fold");
         }
-        if unstable(&a.0) != unstable(&b.0) && points[i].bifurcation.is_none() {
-            points[i].bifurcation = Some("stability_change");
+        if points[i].bifurcation == Some("fold") {
+            let f = folds[folds.len() - 1];
+            bifurcations.push(Bifurcation {
+                kind: "fold",
+                velocity: f.velocity,
+                pitch_amplitude_ratio: f.pitch_amplitude_ratio,
+            });
+        } else if unstable(&a.0) != unstable(&b.0) {
+            let found = crossing(&a.0, &b.0);
+            points[i].bifurcation = Some(found.kind);
+            bifurcations.push(found);
         }
     }
     Ok(Branch {
         points,
         folds,
+        bifurcations,
         stops,
     })
+}
+
+/// The multiplier that crossed the unit circle between `a` and `b` (the one of `b`'s
+/// non-trivial multipliers whose modulus is nearest 1 on the other side of it from its
+/// counterpart in `a`), its kind from its position, and where its modulus is 1.
+fn crossing(a: &OrbitSummary, b: &OrbitSummary) -> Bifurcation {
+    let modulus = |m: &[f64; 2]| (m[0] * m[0] + m[1] * m[1]).sqrt();
+    let nearest = |s: &OrbitSummary| {
+        s.multipliers
+            .iter()
+            .skip(1)
+            .min_by(|x, y| {
+                (modulus(x) - 1.0)
+                    .abs()
+                    .partial_cmp(&(modulus(y) - 1.0).abs())
+                    .unwrap()
+            })
+            .copied()
+            .unwrap_or([0.0, 0.0])
+    };
+    let (ma, mb) = (nearest(a), nearest(b));
+    let kind = if mb[1].abs() > 1e-6 * modulus(&mb) {
+        "neimark_sacker"
+    } else if mb[0] < 0.0 {
+        "period_doubling"
+    } else {
+        "branch_point"
+    };
+    let (ra, rb) = (modulus(&ma) - 1.0, modulus(&mb) - 1.0);
+    let w = if ra != rb { ra / (ra - rb) } else { 0.5 };
+    let w = w.clamp(0.0, 1.0);
+    Bifurcation {
+        kind,
+        velocity: a.velocity + w * (b.velocity - a.velocity),
+        pitch_amplitude_ratio: a.pitch_amplitude_ratio
+            + w * (b.pitch_amplitude_ratio - a.pitch_amplitude_ratio),
+    }
 }
 
 /// The extremum of the parabola `U(σ)` through three points, and `A(σ)` there.

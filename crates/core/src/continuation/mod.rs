@@ -32,7 +32,7 @@ mod start;
 #[cfg(test)]
 mod tests;
 
-pub use branch::{follow, Branch, BranchPoint, ContinuationOptions, Fold};
+pub use branch::{follow, Bifurcation, Branch, BranchPoint, ContinuationOptions, Fold};
 pub use orbit::{correct, monodromy, multipliers, summarize, Orbit, OrbitSummary, Segment};
 pub use start::orbit_from_run;
 
