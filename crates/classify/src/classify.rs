@@ -2,11 +2,32 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::divergence::{data_lyapunov, DataLyapunov};
+use crate::embedding::{prepare, Embedding, Prepared};
 use crate::envelope::{envelope, Envelope};
 use crate::error::{require, validate_signal, ClassifyError};
 use crate::poincare::{detect_period, min_max, PeriodEstimate, Section};
-use crate::spectrum::{spectral_features, SpectralFeatures, Spectrum, SpectrumOptions};
-use crate::zero_one::{zero_one_test_noisy, ZeroOneOptions};
+use crate::spectrum::{
+    resample_uniform, spectral_features, SpectralFeatures, Spectrum, SpectrumOptions,
+};
+use crate::surrogate::{surrogate_test, SurrogateTest};
+use crate::zero_one::{zero_one_test_modified, zero_one_test_noisy, ZeroOneOptions};
+
+/// Seed of the surrogates' phase randomisation (results are reproducible).
+pub const SURROGATE_SEED: u64 = 0x5eed_0002;
+
+/// Where a largest Lyapunov exponent came from (serialised in snake_case).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LyapunovSource {
+    /// The model's variational (tangent) equations.
+    TangentFlow,
+    /// The model, two nearby trajectories (Benettin, [`crate::largest_lyapunov_flow`]).
+    TwoTrajectories,
+    /// The sampled signal alone: nearest-neighbour divergence in a delay embedding
+    /// ([`crate::divergence`]).
+    Data,
+}
 
 /// Margin c of the Lyapunov exponent over its threshold θ (`lyapunov_per_cycle`) above
 /// which the exponent decides "chaotic" on its own: λ / f > c·θ.
@@ -200,6 +221,7 @@ pub struct ResponseInput<'a> {
     section: Option<Section>,
     diverged: bool,
     lyapunov: Option<f64>,
+    lyapunov_source: LyapunovSource,
 }
 
 impl<'a> ResponseInput<'a> {
@@ -213,6 +235,7 @@ impl<'a> ResponseInput<'a> {
             section: None,
             diverged: false,
             lyapunov: None,
+            lyapunov_source: LyapunovSource::TwoTrajectories,
         })
     }
 
@@ -230,10 +253,19 @@ impl<'a> ResponseInput<'a> {
         self
     }
 
-    /// Supply a largest Lyapunov exponent (per time unit of `t`), e.g. from
-    /// [`crate::largest_lyapunov_flow`].
-    pub fn with_lyapunov(mut self, exponent: f64) -> Self {
+    /// Supply a largest Lyapunov exponent (per time unit of `t`) computed from the model
+    /// by two trajectories, e.g. by [`crate::largest_lyapunov_flow`]; the same as
+    /// `with_lyapunov_from(exponent, LyapunovSource::TwoTrajectories)`.
+    pub fn with_lyapunov(self, exponent: f64) -> Self {
+        self.with_lyapunov_from(exponent, LyapunovSource::TwoTrajectories)
+    }
+
+    /// Supply a largest Lyapunov exponent (per time unit of `t`) and say where it came
+    /// from. A supplied exponent replaces the one the classifier would estimate from the
+    /// data.
+    pub fn with_lyapunov_from(mut self, exponent: f64, source: LyapunovSource) -> Self {
         self.lyapunov = Some(exponent);
+        self.lyapunov_source = source;
         self
     }
 }
@@ -257,11 +289,34 @@ pub struct Classification {
     pub asymmetry: f64,
     /// Dominant spectral frequency, cycles per time unit of `t` (Hz for seconds).
     pub frequency_hz: f64,
-    /// Largest Lyapunov exponent, if the caller supplied one.
+    /// Largest Lyapunov exponent: the caller's, or (aperiodic responses without one) the
+    /// one estimated from the data when its divergence curve has a clear linear region.
     pub largest_lyapunov: Option<f64>,
-    /// 0–1 test K (noise-corrected): the smaller of K on the section maxima and K on y
-    /// sampled every quarter of the dominant period, where each has ≥ `min_points` points.
+    /// Where `largest_lyapunov` came from.
+    #[serde(default)]
+    pub lyapunov_source: Option<LyapunovSource>,
+    /// 0–1 test K. With a supplied exponent (model runs): noise-corrected, the smaller of K
+    /// on the section maxima and K on y sampled every quarter of the dominant period.
+    /// Otherwise (aperiodic responses): the modified test of Gottwald & Melbourne (2009)
+    /// on the observable named in `zero_one_observable`.
     pub zero_one_k: Option<f64>,
+    /// Which observable the 0–1 test K was taken on, and why.
+    #[serde(default)]
+    pub zero_one_observable: Option<String>,
+    /// The delay embedding chosen from the data (aperiodic responses without a supplied
+    /// exponent).
+    #[serde(default)]
+    pub embedding: Option<Embedding>,
+    /// The Lyapunov exponent from the data with its fit quality, or why it was declined.
+    #[serde(default)]
+    pub data_lyapunov: Option<DataLyapunov>,
+    /// Surrogate-data test against linear Gaussian noise.
+    #[serde(default)]
+    pub surrogates: Option<SurrogateTest>,
+    /// Aperiodic and indistinguishable from linear Gaussian noise (class damped: a stable
+    /// system driven by noise, or noise about rest).
+    #[serde(default)]
+    pub stochastic: bool,
     /// Envelope growth rate σ (per time unit; 0 if no envelope could be fitted).
     pub growth_rate: f64,
     /// Fraction of the spectral energy outside the strongest lines.
@@ -382,7 +437,13 @@ pub fn classify(
         asymmetry: 0.0,
         frequency_hz: 0.0,
         largest_lyapunov: input.lyapunov,
+        lyapunov_source: input.lyapunov.map(|_| input.lyapunov_source),
         zero_one_k: None,
+        zero_one_observable: None,
+        embedding: None,
+        data_lyapunov: None,
+        surrogates: None,
+        stochastic: false,
         growth_rate: 0.0,
         broadband_fraction: 0.0,
         section_maxima: 0,
@@ -401,7 +462,8 @@ pub fn classify(
         None => Section::from_samples(ts, ys, opts.hysteresis)?,
     };
     out.section_maxima = section.maxima.len();
-    let spec = spectral_features(&Spectrum::new(ts, ys)?, &opts.spectrum)?;
+    let spectrum = Spectrum::new(ts, ys)?;
+    let spec = spectral_features(&spectrum, &opts.spectrum)?;
     out.frequency_hz = spec.dominant_frequency;
     out.broadband_fraction = spec.broadband_fraction;
     let env = envelope(&section);
@@ -440,7 +502,13 @@ pub fn classify(
         amplitude
     };
     let rest = (opts.rest_tol * a0).max(opts.noise_factor * sigma);
-    if amplitude <= rest {
+    // The second-difference noise estimate assumes a signal smooth at the sampling scale.
+    // A series that is not (lag-1 autocorrelation < 1/e: a map sampled every iteration,
+    // or white noise) is at rest only by the amplitude criterion; otherwise it goes on to
+    // the aperiodic analysis, whose surrogate test tells noise from a map.
+    let smooth = lag1_autocorrelation(ys) >= (-1f64).exp();
+    let at_rest = amplitude <= opts.rest_tol * a0 || (amplitude <= rest && smooth);
+    if at_rest {
         out.class = ResponseClass::Damped;
         out.confidence = if rest > 0.0 {
             1.0 - 0.5 * amplitude / rest
@@ -483,8 +551,148 @@ pub fn classify(
         return Ok(periodic(out, &section, &pe, p, &opts));
     }
 
-    // 4. Aperiodic: chaos or quasi-periodicity.
-    Ok(aperiodic(out, &spec, &pe, &opts, &k_note))
+    // 4. Aperiodic: chaos or quasi-periodicity (or, for a measured signal, noise).
+    if input.lyapunov.is_some() {
+        return Ok(aperiodic(out, &spec, &pe, &opts, &k_note, None));
+    }
+    let data = DataEvidence::compute(ts, ys, &spectrum, &section, sigma, &opts);
+    out.zero_one_k = data.k;
+    out.zero_one_observable = data.k_observable.clone();
+    out.embedding = data.prep.as_ref().map(|p| p.embedding.clone());
+    out.data_lyapunov = data.lyapunov.clone();
+    out.surrogates = data.surrogates.clone();
+    if let Some(l) = data.lyapunov.as_ref().and_then(|l| l.exponent) {
+        out.largest_lyapunov = Some(l);
+        out.lyapunov_source = Some(LyapunovSource::Data);
+    }
+    Ok(aperiodic(out, &spec, &pe, &opts, &k_note, Some(&data)))
+}
+
+/// Lag-1 autocorrelation of a series (0 for a constant one).
+fn lag1_autocorrelation(y: &[f64]) -> f64 {
+    let m = mean_of(y);
+    let var: f64 = y.iter().map(|v| (v - m) * (v - m)).sum();
+    if var <= 0.0 {
+        return 0.0;
+    }
+    y.windows(2).map(|w| (w[0] - m) * (w[1] - m)).sum::<f64>() / var
+}
+
+/// Evidence from the sampled signal alone (no model): embedding, Lyapunov exponent from
+/// the data, the 0–1 test on a non-oversampled observable, surrogates.
+struct DataEvidence {
+    prep: Option<Prepared>,
+    lyapunov: Option<DataLyapunov>,
+    surrogates: Option<SurrogateTest>,
+    k: Option<f64>,
+    k_observable: Option<String>,
+}
+
+impl DataEvidence {
+    fn compute(
+        ts: &[f64],
+        ys: &[f64],
+        spectrum: &Spectrum,
+        section: &Section,
+        sigma: f64,
+        opts: &ClassifyOptions,
+    ) -> Self {
+        let (dt, u) = resample_uniform(ts, ys);
+        let (mut pf, mut p) = (0.0, 0.0);
+        for (k, &pk) in spectrum.power.iter().enumerate().skip(1) {
+            pf += k as f64 * spectrum.df * pk;
+            p += pk;
+        }
+        let f_mean = if p > 0.0 { pf / p } else { 0.0 };
+        let prep = prepare(&u, dt, f_mean);
+        let (lyapunov, surrogates) = match &prep {
+            Some(pr) => {
+                let e = &pr.embedding;
+                let s = surrogate_test(
+                    &pr.z,
+                    e.dimension,
+                    e.delay_samples,
+                    e.theiler_window,
+                    SURROGATE_SEED,
+                );
+                // The exponent is estimated only for a signal shown to be nonlinear
+                // deterministic (it is meaningless for noise, and costly).
+                let l = s
+                    .as_ref()
+                    .is_some_and(|s| s.rejects_linear)
+                    .then(|| data_lyapunov(pr));
+                (l, s)
+            }
+            None => (None, None),
+        };
+        // 0–1 test: on the series sampled every delay τ (Gottwald & Melbourne's rule
+        // against oversampling: successive values decorrelated), and on the section
+        // maxima; the series decides when it has enough points (it exists for every
+        // signal, while which shallow extrema enter the section depends on the
+        // hysteresis), else the section.
+        let (mut k, mut k_observable) = (None, None);
+        if let (Some(zo), Some(pr)) = (&opts.zero_one, &prep) {
+            let phi: Vec<f64> = pr.full.iter().step_by(pr.tau_full).copied().collect();
+            // Noise correction only where the second-difference estimate is valid (an
+            // oversampled series); in units of the standardised series.
+            let nv = if pr.acf1 >= (-1f64).exp() {
+                (sigma / pr.scale).powi(2)
+            } else {
+                0.0
+            };
+            let k_series = (phi.len() >= zo.min_points)
+                .then(|| zero_one_test_modified(&phi, nv, zo).ok())
+                .flatten()
+                .map(|r| r.k);
+            let maxima = section.max_values();
+            let k_section = (maxima.len() >= zo.min_points)
+                .then(|| zero_one_test_modified(&maxima, section.noise_var, zo).ok())
+                .flatten()
+                .map(|r| r.k);
+            let fmt = |k: Option<f64>| k.map_or("n/a".to_string(), |k| format!("{k:.2}"));
+            let tau = pr.tau_full as f64 * dt;
+            let (chosen, why) = match (k_series, k_section) {
+                (Some(ks), _) => (
+                    Some(ks),
+                    format!(
+                        "series sampled every delay tau = {tau:.4} (not oversampled; {} points, the last {} used): K {}; section maxima: K {}",
+                        phi.len(),
+                        phi.len().min(zo.max_points),
+                        fmt(k_series),
+                        fmt(k_section)
+                    ),
+                ),
+                (None, Some(kc)) => (
+                    Some(kc),
+                    format!(
+                        "Poincare section maxima ({} points; the series sampled every delay has only {} < {}): K {}",
+                        maxima.len(),
+                        phi.len(),
+                        zo.min_points,
+                        fmt(k_section)
+                    ),
+                ),
+                (None, None) => (
+                    None,
+                    format!(
+                        "none: fewer than {} points both sampled every delay ({}) and on the section ({})",
+                        zo.min_points,
+                        phi.len(),
+                        maxima.len()
+                    ),
+                ),
+            };
+            k = chosen;
+            k_observable = Some(why);
+        }
+        Self {
+            prep,
+            lyapunov,
+            surrogates,
+            k,
+            k_observable,
+        }
+    }
 }
 
 fn trend(mut out: Classification, e: &Envelope, opts: &ClassifyOptions) -> Classification {
@@ -587,9 +795,79 @@ fn aperiodic(
     pe: &PeriodEstimate,
     opts: &ClassifyOptions,
     k_note: &str,
+    data: Option<&DataEvidence>,
 ) -> Classification {
-    let (mut chaos, mut regular) = (0.0, 0.0);
+    let head = format!(
+        "no period <= {} ({:.0}% of section pairs repeat after 1)",
+        opts.max_period,
+        100.0 * pe.match_fraction
+    );
     let mut evidence = Vec::new();
+    if let Some(d) = data {
+        if let Some(e) = d.prep.as_ref().map(|p| &p.embedding) {
+            evidence.push(format!(
+                "embedding delay {:.4} ({}), dimension {} (Cao), Theiler window {} samples of {:.4}",
+                e.delay, e.delay_method, e.dimension, e.theiler_window, e.dt
+            ));
+        } else {
+            evidence.push("no embedding (constant or fewer than 200 samples)".to_string());
+        }
+        let sur = match &d.surrogates {
+            Some(s) => format!(
+                "surrogates: prediction error {:.3} vs {:.3} +- {:.3} (min {:.3}) of {} IAAFT surrogates, {:.1} sigma: {}",
+                s.data,
+                s.surrogate_mean,
+                s.surrogate_std,
+                s.surrogate_min,
+                s.surrogates,
+                s.sigmas,
+                if s.rejects_linear {
+                    "nonlinear determinism (linear noise rejected: below all surrogates, >= 3 sigma, error <= 0.5)"
+                } else {
+                    "consistent with linear Gaussian noise"
+                }
+            ),
+            None => "surrogate test not possible (series too short)".to_string(),
+        };
+        evidence.push(sur);
+        let deterministic = d.surrogates.as_ref().is_some_and(|s| s.rejects_linear);
+        if !deterministic {
+            if let Some(l) = &d.lyapunov {
+                evidence.push(match l.exponent {
+                    Some(x) => format!("lambda from data {x:.3e} ({}), not used", l.note),
+                    None => format!("lambda from data {}", l.note),
+                });
+            }
+            let lines = spec.broadband_fraction < opts.broadband_chaos;
+            evidence.push(format!(
+                "broadband {:.2}, {} incommensurate lines",
+                spec.broadband_fraction,
+                spec.incommensurate.len()
+            ));
+            let evidence = evidence.join("; ");
+            if lines {
+                // Lines in noise: a periodic or quasi-periodic signal whose section the
+                // noise keeps from repeating.
+                out.class = ResponseClass::Periodic;
+                out.quasi_periodic = !spec.incommensurate.is_empty();
+                out.confidence = 0.75;
+                out.reason = format!(
+                    "{}, decided by the line spectrum (not chaotic: no nonlinear determinism beyond linear noise): {head}; {evidence}",
+                    if out.quasi_periodic { "quasi-periodic" } else { "periodic in noise" }
+                );
+            } else {
+                out.class = ResponseClass::Damped;
+                out.stochastic = true;
+                let sig = d.surrogates.as_ref().map_or(0.0, |s| s.sigmas.max(0.0));
+                out.confidence = (1.0 - sig / crate::surrogate::MIN_SIGMAS).clamp(0.5, 1.0);
+                out.reason = format!(
+                    "damped (stochastic), decided by the surrogate test: aperiodic and indistinguishable from linear Gaussian noise (a stable system driven by noise); {head}; {evidence}"
+                );
+            }
+            return out;
+        }
+    }
+    let (mut chaos, mut regular) = (0.0, 0.0);
     let bb = spec.broadband_fraction >= opts.broadband_chaos;
     if bb {
         chaos += 1.0;
@@ -602,18 +880,29 @@ fn aperiodic(
         if bb { ">=" } else { "<" },
         opts.broadband_chaos
     ));
+    let mut k_vote = None;
     if let Some(k) = out.zero_one_k {
         let c = k >= opts.zero_one_chaos;
+        k_vote = Some(c);
         if c {
             chaos += 1.0;
         } else {
             regular += 1.0;
         }
+        let note = match data {
+            Some(d) => d.k_observable.clone().unwrap_or_default(),
+            None => k_note.to_string(),
+        };
         evidence.push(format!(
-            "0-1 K {k:.2} {} {} ({k_note})",
+            "0-1 K {k:.2} {} {} ({note})",
             if c { ">=" } else { "<" },
             opts.zero_one_chaos
         ));
+    }
+    if let Some(l) = data.and_then(|d| d.lyapunov.as_ref()) {
+        if l.exponent.is_none() {
+            evidence.push(format!("lambda from data {}", l.note));
+        }
     }
     // Lyapunov exponent: decisive on its own outside (θ, c·θ]; its weight-2 vote decides
     // the class only inside that band (and always enters the agreement in `confidence`).
@@ -637,8 +926,12 @@ fn aperiodic(
             decisive = Some((false, (1.0 - per_cycle / theta).min(1.0)));
             format!("<= {theta}")
         };
+        let from = match (data, &out.data_lyapunov) {
+            (Some(_), Some(dl)) => format!(" from data, {}", dl.note),
+            _ => String::new(),
+        };
         evidence.push(format!(
-            "lambda {l:.3e} ({per_cycle:.3} per cycle) {relation}"
+            "lambda {l:.3e} ({per_cycle:.3} per cycle{from}) {relation}"
         ));
     }
     if !spec.incommensurate.is_empty() {
@@ -653,11 +946,6 @@ fn aperiodic(
         ));
     }
     let total = chaos + regular;
-    let head = format!(
-        "no period <= {} ({:.0}% of section pairs repeat after 1)",
-        opts.max_period,
-        100.0 * pe.match_fraction
-    );
     let evidence = evidence.join("; ");
     let (chaotic, decided_by, confidence) = match decisive {
         // Confidence: the larger of the exponent's margin past its decisive bound and the
@@ -671,11 +959,20 @@ fn aperiodic(
             )
         }
         None => {
-            let c = chaos > regular;
+            // A tie goes to the 0–1 test (the direct test of chaos for deterministic
+            // dynamics, which a model run is and a measured signal has just been shown to
+            // be); with a supplied exponent a tie arises only when the 0–1 test reads
+            // regular, so model runs read a tie as before: regular.
+            let c = chaos > regular || (chaos == regular && k_vote == Some(true));
             let share = if c { chaos } else { regular } / total;
+            let tie = if chaos == regular {
+                ", tie broken by the 0-1 test"
+            } else {
+                ""
+            };
             (
                 c,
-                format!("by vote {chaos}:{regular} (chaos:regular)"),
+                format!("by vote {chaos}:{regular} (chaos:regular){tie}"),
                 share,
             )
         }

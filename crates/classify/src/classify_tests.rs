@@ -617,10 +617,21 @@ fn exponent_at_or_below_the_threshold_decides_regular() {
 }
 
 #[test]
-fn without_exponent_the_vote_decides() {
+fn without_exponent_the_data_decide() {
+    // No supplied exponent: the signal's own evidence. Lorenz's x has a clear linear
+    // divergence region (λ from the data, per cycle of its dominant line > 2θ), which
+    // decides; the two-tone signal has no exponent from the data (declined) and the vote
+    // of the spectrum and the 0–1 test reads regular.
     let (t, y) = lorenz(1.0);
     let c = run(&t, &y, &ClassifyOptions::default());
-    assert!(c.reason.starts_with("chaotic, by vote 2:0"), "{}", c.reason);
+    assert!(
+        c.reason
+            .starts_with("chaotic, decided by the Lyapunov exponent"),
+        "{}",
+        c.reason
+    );
+    assert_eq!(c.lyapunov_source, Some(LyapunovSource::Data));
+    assert!(c.embedding.is_some() && c.surrogates.as_ref().unwrap().rejects_linear);
     let (t, y) = two_tone(1.0);
     let c = run(&t, &y, &ClassifyOptions::default());
     assert!(
@@ -628,4 +639,31 @@ fn without_exponent_the_vote_decides() {
         "{}",
         c.reason
     );
+    assert_eq!(c.lyapunov_source, None);
+}
+
+#[test]
+fn supplied_exponent_source_is_reported() {
+    let (t, y) = lorenz(1.0);
+    let input = ResponseInput::new(&t, &y).unwrap();
+    let c = classify(
+        &input.clone().with_lyapunov(0.9),
+        &ClassifyOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(c.lyapunov_source, Some(LyapunovSource::TwoTrajectories));
+    let c = classify(
+        &input.with_lyapunov_from(0.9, LyapunovSource::TangentFlow),
+        &ClassifyOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(c.lyapunov_source, Some(LyapunovSource::TangentFlow));
+    assert_eq!(c.largest_lyapunov, Some(0.9));
+    let v = serde_json::to_value(&c).unwrap();
+    assert_eq!(v["lyapunov_source"], "tangent_flow");
+    assert_eq!(
+        serde_json::to_value(LyapunovSource::TwoTrajectories).unwrap(),
+        "two_trajectories"
+    );
+    assert_eq!(serde_json::to_value(LyapunovSource::Data).unwrap(), "data");
 }

@@ -50,22 +50,29 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+#[cfg(test)]
+mod benchmark_tests;
 pub mod classify;
+pub mod divergence;
+pub mod embedding;
 pub mod envelope;
 pub mod error;
 pub mod lyapunov;
 pub mod poincare;
 mod rng;
 pub mod spectrum;
+pub mod surrogate;
 #[cfg(test)]
 #[allow(dead_code)]
 mod testutil;
 pub mod zero_one;
 
 pub use classify::{
-    classify, Classification, ClassifyOptions, ResponseClass, ResponseInput,
-    LYAPUNOV_DECISIVE_FACTOR,
+    classify, Classification, ClassifyOptions, LyapunovSource, ResponseClass, ResponseInput,
+    LYAPUNOV_DECISIVE_FACTOR, SURROGATE_SEED,
 };
+pub use divergence::DataLyapunov;
+pub use embedding::Embedding;
 pub use envelope::{envelope, Envelope};
 pub use error::ClassifyError;
 pub use lyapunov::{
@@ -73,4 +80,7 @@ pub use lyapunov::{
 };
 pub use poincare::{detect_period, PeriodEstimate, Section, SectionPoint};
 pub use spectrum::{spectral_features, SpectralFeatures, SpectralPeak, Spectrum, SpectrumOptions};
-pub use zero_one::{zero_one_test, zero_one_test_noisy, ZeroOneOptions, ZeroOneResult};
+pub use surrogate::SurrogateTest;
+pub use zero_one::{
+    zero_one_test, zero_one_test_modified, zero_one_test_noisy, ZeroOneOptions, ZeroOneResult,
+};

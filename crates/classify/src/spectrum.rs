@@ -159,8 +159,11 @@ pub fn spectral_features(
     // Bins 0..hw are the DC lobe (the mean was removed; the window leaves a little there).
     let first = hw.min(p.len().saturating_sub(1));
     let total: f64 = p[first..].iter().sum();
-    let mut maxima: Vec<usize> = (first.max(1)..p.len().saturating_sub(1))
-        .filter(|&k| p[k] > 0.0 && p[k] >= p[k - 1] && p[k] > p[k + 1])
+    // The Nyquist bin (the last) counts as a line when it exceeds its neighbour: a
+    // period-2 map sampled every iteration has all its power there.
+    let last = p.len().saturating_sub(1);
+    let mut maxima: Vec<usize> = (first.max(1)..=last)
+        .filter(|&k| p[k] > 0.0 && p[k] >= p[k - 1] && (k == last || p[k] > p[k + 1]))
         .collect();
     maxima.sort_by(|&a, &b| p[b].total_cmp(&p[a]));
     // Keep separated lines only (a weaker maximum within a stronger line's lobe is leakage).

@@ -91,10 +91,8 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     }
 }
 
-/// K_c for one frequency `c` on the mean-free sequence `phi`, whose entries carry
-/// independent noise of variance `noise_var` (its diffusive contribution n·noise_var to the
-/// mean-square displacement is removed).
-fn k_c(phi: &[f64], c: f64, ncut: usize, noise_var: f64) -> f64 {
+/// Mean-square displacement M_c(n), n = 1..=ncut, of the translation variables of `phi`.
+fn msd(phi: &[f64], c: f64, ncut: usize) -> Vec<f64> {
     let n = phi.len();
     let mut p = vec![0.0; n + 1];
     let mut q = vec![0.0; n + 1];
@@ -103,8 +101,7 @@ fn k_c(phi: &[f64], c: f64, ncut: usize, noise_var: f64) -> f64 {
         p[j + 1] = p[j] + phi[j] * a.cos();
         q[j + 1] = q[j] + phi[j] * a.sin();
     }
-    let lags: Vec<f64> = (1..=ncut).map(|l| l as f64).collect();
-    let msd: Vec<f64> = (1..=ncut)
+    (1..=ncut)
         .map(|l| {
             let m = n - l;
             let s: f64 = (0..m)
@@ -114,25 +111,30 @@ fn k_c(phi: &[f64], c: f64, ncut: usize, noise_var: f64) -> f64 {
                     dp * dp + dq * dq
                 })
                 .sum();
-            s / m as f64 - l as f64 * noise_var
+            s / m as f64
         })
+        .collect()
+}
+
+/// K_c for one frequency `c`: the correlation of n with M_c(n) − n·noise_var −
+/// `osc`(n), where independent noise of variance `noise_var` contributes n·noise_var.
+fn k_c(phi: &[f64], c: f64, ncut: usize, noise_var: f64, osc: impl Fn(usize) -> f64) -> f64 {
+    let lags: Vec<f64> = (1..=ncut).map(|l| l as f64).collect();
+    let d: Vec<f64> = msd(phi, c, ncut)
+        .into_iter()
+        .enumerate()
+        .map(|(i, m)| m - (i + 1) as f64 * noise_var - osc(i + 1))
         .collect();
-    correlation(&lags, &msd)
+    correlation(&lags, &d)
 }
 
-/// Run the 0–1 test on the sequence `phi` (e.g. successive Poincaré section values).
-pub fn zero_one_test(phi: &[f64], opts: &ZeroOneOptions) -> Result<ZeroOneResult, ClassifyError> {
-    zero_one_test_noisy(phi, 0.0, opts)
-}
-
-/// The 0–1 test on a sequence whose entries carry independent measurement noise of
-/// variance `noise_var` (e.g. [`crate::Section::noise_var`]): independent noise alone
-/// makes the mean-square displacement grow like n·noise_var, which the plain test reads as
-/// chaos; that term is subtracted before the correlation is taken.
-pub fn zero_one_test_noisy(
+/// Validate, keep the last `max_points` entries and return the median and IQR of
+/// `kc(phi, c, ncut)` over the random frequencies.
+fn median_k(
     phi: &[f64],
     noise_var: f64,
     opts: &ZeroOneOptions,
+    kc: impl Fn(&[f64], f64, usize) -> f64,
 ) -> Result<ZeroOneResult, ClassifyError> {
     require(
         noise_var >= 0.0 && noise_var.is_finite(),
@@ -149,14 +151,12 @@ pub fn zero_one_test_noisy(
         });
     }
     let phi = &phi[phi.len().saturating_sub(opts.max_points)..];
-    let mean = phi.iter().sum::<f64>() / phi.len() as f64;
-    let centred: Vec<f64> = phi.iter().map(|v| v - mean).collect();
     let ncut = ((phi.len() as f64 * opts.lag_fraction) as usize).max(2);
     let mut rng = SplitMix64::new(opts.seed);
     let lo = std::f64::consts::PI / 5.0;
     let hi = 4.0 * std::f64::consts::PI / 5.0;
     let mut ks: Vec<f64> = (0..opts.n_c)
-        .map(|_| k_c(&centred, lo + (hi - lo) * rng.uniform(), ncut, noise_var))
+        .map(|_| kc(phi, lo + (hi - lo) * rng.uniform(), ncut))
         .collect();
     ks.sort_by(f64::total_cmp);
     let q = |f: f64| ks[((ks.len() - 1) as f64 * f).round() as usize];
@@ -164,6 +164,49 @@ pub fn zero_one_test_noisy(
         k: q(0.5),
         k_iqr: q(0.75) - q(0.25),
         points: phi.len(),
+    })
+}
+
+/// Run the 0–1 test on the sequence `phi` (e.g. successive Poincaré section values).
+pub fn zero_one_test(phi: &[f64], opts: &ZeroOneOptions) -> Result<ZeroOneResult, ClassifyError> {
+    zero_one_test_noisy(phi, 0.0, opts)
+}
+
+/// The 0–1 test on a sequence whose entries carry independent measurement noise of
+/// variance `noise_var` (e.g. [`crate::Section::noise_var`]): independent noise alone
+/// makes the mean-square displacement grow like n·noise_var, which the plain test reads as
+/// chaos; that term is subtracted before the correlation is taken.
+pub fn zero_one_test_noisy(
+    phi: &[f64],
+    noise_var: f64,
+    opts: &ZeroOneOptions,
+) -> Result<ZeroOneResult, ClassifyError> {
+    median_k(phi, noise_var, opts, |phi, c, ncut| {
+        let mean = phi.iter().sum::<f64>() / phi.len() as f64;
+        let centred: Vec<f64> = phi.iter().map(|v| v - mean).collect();
+        k_c(&centred, c, ncut, noise_var, |_| 0.0)
+    })
+}
+
+/// The 0–1 test as Gottwald & Melbourne (2009, "On the implementation of the 0–1 test
+/// for chaos") recommend it: the modified mean-square displacement D_c (see
+/// [`zero_one_test`] for the rest), the correlation method, n ≤ N/10, and the median of
+/// K_c over `n_c` random c ∈ (π/5, 4π/5) (avoiding resonances at c = 0 and π). The
+/// observable must not be oversampled (the caller's job: for a flow, sample it every
+/// delay τ, where successive values are decorrelated); `noise_var` is the variance of
+/// independent measurement noise on φ (0 if unknown).
+pub fn zero_one_test_modified(
+    phi: &[f64],
+    noise_var: f64,
+    opts: &ZeroOneOptions,
+) -> Result<ZeroOneResult, ClassifyError> {
+    median_k(phi, noise_var, opts, |phi, c, ncut| {
+        // D_c(n) = M_c(n) − (Eφ)² (1 − cos nc)/(1 − cos c): the oscillatory term of M_c
+        // removed exactly rather than by centring φ.
+        let mean = phi.iter().sum::<f64>() / phi.len() as f64;
+        k_c(phi, c, ncut, noise_var, |l| {
+            mean * mean * (1.0 - (l as f64 * c).cos()) / (1.0 - c.cos())
+        })
     })
 }
 
@@ -209,6 +252,29 @@ mod tests {
         let r = zero_one_test(&v, &ZeroOneOptions::default()).unwrap();
         eprintln!("0-1 K quasi-periodic {:.3}", r.k);
         assert!(r.k < 0.2, "{r:?}");
+    }
+
+    #[test]
+    fn modified_test_on_the_logistic_map_and_a_rotation() {
+        // Gottwald & Melbourne (2009), Fig. 1 and §3: the logistic map at r = 3.97 gives
+        // K ≈ 1 and periodic windows K ≈ 0 with N = 2000; a quasi-periodic rotation K ≈ 0.
+        // We use N = 2000 (the default max_points) and the bounds > 0.9 / < 0.1 (their
+        // values are within 0.02 of 1 and 0).
+        let o = ZeroOneOptions::default();
+        let chaos = zero_one_test_modified(&logistic(3.97, 2000), 0.0, &o).unwrap();
+        let p4 = zero_one_test_modified(&logistic(3.5, 2000), 0.0, &o).unwrap();
+        let rho = (5f64.sqrt() - 1.0) / 2.0;
+        let rot: Vec<f64> = (0..2000)
+            .map(|j| 1.0 + (std::f64::consts::TAU * rho * j as f64).cos())
+            .collect();
+        let qp = zero_one_test_modified(&rot, 0.0, &o).unwrap();
+        eprintln!(
+            "modified 0-1 K: r=3.97 {:.3}, r=3.5 {:.3}, rotation {:.3}",
+            chaos.k, p4.k, qp.k
+        );
+        assert!(chaos.k > 0.9, "{chaos:?}");
+        assert!(p4.k < 0.1, "{p4:?}");
+        assert!(qp.k < 0.1, "{qp:?}");
     }
 
     #[test]
