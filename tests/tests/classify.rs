@@ -1,6 +1,6 @@
 //! `freeplay classify`: reference signals of known class (tests/data/classify, made by
-//! gen_signals.py there) and every bad-CSV case (exit 2, message naming the problem,
-//! nothing on stdout).
+//! gen_signals.py there; the seed airfoil's α/s by airfoil_csv.py) and every bad-CSV case
+//! (exit 2, message naming the problem, nothing on stdout).
 
 mod common;
 
@@ -26,14 +26,19 @@ fn assert_common_fields(v: &Value) {
         "period",
         "frequency_hz",
         "largest_lyapunov",
+        "lyapunov_source",
+        "embedding",
         "amplitude",
         "confidence",
         "reason",
     ] {
         assert!(v.get(key).is_some(), "missing `{key}` in {v}");
     }
-    // No companion trajectory from a CSV: the exponent is unknown.
-    assert!(v["largest_lyapunov"].is_null(), "{v}");
+    // From a CSV an exponent can only come from the data.
+    assert!(
+        v["largest_lyapunov"].is_null() || v["lyapunov_source"] == "data",
+        "{v}"
+    );
     let c = v["confidence"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&c), "{v}");
     assert!(!v["reason"].as_str().unwrap().is_empty(), "{v}");
@@ -141,6 +146,53 @@ fn two_tone_is_quasi_periodic() {
     assert!(v["period"].is_null(), "{v}");
     assert_eq!(v["quasi_periodic"], true);
     assert!((v["frequency_hz"].as_f64().unwrap() - 1.0 / std::f64::consts::TAU).abs() < 0.002);
+}
+
+/// The seed airfoil's α/s (rigid K_α = 800, α₀/s = 1) written to CSV from a
+/// `freeplay simulate` run (see tests/data/classify/README.md), classified from the data
+/// alone with the run's transient of 1 s.
+fn airfoil_json(name: &str) -> Value {
+    classify_json_column(name, "alpha_s", &["--transient", "1"])
+}
+
+fn classify_json_column(name: &str, column: &str, extra: &[&str]) -> Value {
+    let path = data(name);
+    let mut args = vec!["classify", "--input", &path, "--column", column, "--json"];
+    args.extend_from_slice(extra);
+    let v = run_json(&args);
+    eprintln!("{name}: {v}");
+    v
+}
+
+#[test]
+fn seed_chaotic_airfoil_is_chaotic_from_data_alone() {
+    // 205 m/s: chaotic by the model (λ = 55.7 1/s from two trajectories); from the
+    // samples alone it must stay chaotic, with the evidence in the JSON.
+    let v = airfoil_json("airfoil_ka800_205.csv");
+    assert_common_fields(&v);
+    assert_eq!(v["class"], "chaotic", "{v}");
+    assert!(v["period"].is_null());
+    assert!(v["surrogates"]["rejects_linear"].as_bool().unwrap(), "{v}");
+    let e = &v["embedding"];
+    assert!(e["dimension"].as_u64().unwrap() >= 2, "{v}");
+    assert!(e["delay"].as_f64().unwrap() > 0.0, "{v}");
+    assert!(
+        v["zero_one_observable"].as_str().unwrap().contains("delay"),
+        "{v}"
+    );
+    if !v["largest_lyapunov"].is_null() {
+        assert_eq!(v["lyapunov_source"], "data");
+    }
+    assert!(v["reason"].as_str().unwrap().starts_with("chaotic"), "{v}");
+}
+
+#[test]
+fn seed_period_two_airfoil_is_period_two_from_data_alone() {
+    // 200 m/s: period 2 by the model; the section from the samples finds it too.
+    let v = airfoil_json("airfoil_ka800_200.csv");
+    assert_common_fields(&v);
+    assert_eq!(v["class"], "periodic", "{v}");
+    assert_eq!(v["period"], 2, "{v}");
 }
 
 #[test]

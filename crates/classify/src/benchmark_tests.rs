@@ -364,17 +364,17 @@ fn lyapunov_from_data_matches_published_values() {
 
 #[test]
 fn noise_is_never_chaotic() {
-    // 50 seeds of each noise type (shorter records: 5000 samples), never chaotic.
+    // 50 seeds of each noise type (shorter records: 4000 samples), never chaotic.
     for seed in 0..50u64 {
         for kind in ["white", "ar1", "noisy-oscillator"] {
             let (t, y) = match kind {
                 "white" => {
                     let mut r = SplitMix64::new(seed);
-                    series((0..5000).map(|_| r.normal()).collect())
+                    series((0..4000).map(|_| r.normal()).collect())
                 }
-                "ar1" => series(ar1(0.9, 5000, seed)),
+                "ar1" => series(ar1(0.9, 4000, seed)),
                 _ => {
-                    let y = noisy_oscillator(0.1, 1.0, 0.01, 5000, 10, seed);
+                    let y = noisy_oscillator(0.1, 1.0, 0.01, 4000, 10, seed);
                     ((0..y.len()).map(|i| i as f64 * 0.1).collect(), y)
                 }
             };

@@ -374,24 +374,54 @@ fn mean_of(v: &[f64]) -> f64 {
 /// Classify a response.
 ///
 /// Decision order: caller's divergent stop → at rest (amplitude vs transient amplitude and
-/// noise floor) → envelope growth (divergent) or decay (damped) → period from the section
-/// (LCO if period 1 and symmetric, else periodic) → aperiodic: chaotic or quasi-periodic
-/// (class periodic, `period: None`), decided as follows.
+/// noise floor; the noise floor only for a series smooth at the sampling scale, lag-1
+/// autocorrelation ≥ 1/e, where the second-difference noise estimate holds) → envelope
+/// growth (divergent) or decay (damped) → period from the section (LCO if period 1 and
+/// symmetric, else periodic) → aperiodic: chaotic, quasi-periodic (class periodic,
+/// `period: None`) or, for a measured signal, noise (class damped, `stochastic`).
 ///
-/// A supplied largest Lyapunov exponent λ is taken per cycle of the dominant frequency f,
-/// ℓ = λ / f, and compared with θ = `lyapunov_per_cycle` and c = [`LYAPUNOV_DECISIVE_FACTOR`]:
+/// # The decision rule for aperiodic responses (model runs and measured signals alike)
+///
+/// **Evidence.** The largest Lyapunov exponent λ: the caller's (a model run: tangent flow
+/// or two trajectories, [`ResponseInput::with_lyapunov_from`]) or, without one, the
+/// data's ([`crate::divergence`]: nearest-neighbour divergence in a delay embedding chosen
+/// from the data, [`crate::embedding`]; declined without a clear linear region). The 0–1
+/// test K (model runs: the smaller of K on the section maxima and on quarter-period
+/// samples; measured: the modified test of Gottwald & Melbourne 2009 on the series sampled
+/// every delay τ, else on the section maxima). The spectrum's broadband fraction. For a
+/// measured signal also the surrogate test ([`crate::surrogate`]).
+///
+/// **0. Determinism (measured signals only; a model run is deterministic by
+/// construction).** Chaos needs the nonlinear prediction error to be below every one of 19
+/// IAAFT surrogates' (one-sided rank test, α = 0.05), ≥ 3 of their standard deviations
+/// below their mean and ≤ 0.5 of the signal's standard deviation. Otherwise the signal is
+/// consistent with linear Gaussian noise and cannot be called chaotic: periodic (or
+/// quasi-periodic, with incommensurate lines) if the spectrum is line-dominated
+/// (broadband < `broadband_chaos`), else damped with `stochastic: true` (a stable system
+/// driven by noise, which is what a sub-critical wind-tunnel record is).
+///
+/// **1. The exponent.** λ is taken per cycle of the dominant frequency f, ℓ = λ / f, and
+/// compared with θ = `lyapunov_per_cycle` (0.1) and c = [`LYAPUNOV_DECISIVE_FACTOR`] (2):
 ///
 /// - ℓ > c·θ: chaotic, decided by λ alone. A clearly positive largest exponent is the
 ///   defining property of chaos; the spectrum and the 0–1 test are weaker on short records
 ///   (a few hundred cycles), where a chaotic response can still look line-dominated.
 /// - ℓ ≤ θ: quasi-periodic, decided by λ alone: within the finite-time bias of a zero
 ///   exponent (a torus or limit cycle has a neutral direction, λ = 0).
-/// - θ < ℓ ≤ c·θ, or no λ: weighted vote of the spectrum's broadband fraction (weight 1),
-///   the 0–1 test (1) and λ (2, for chaos, if supplied): chaotic if the chaos votes
-///   outweigh the regular ones, otherwise (a tie included) quasi-periodic.
+///
+/// **2. Otherwise** (θ < ℓ ≤ c·θ, or no λ) a weighted vote of the broadband fraction
+/// (≥ `broadband_chaos` votes chaos, weight 1), the 0–1 test (K ≥ `zero_one_chaos`,
+/// weight 1) and λ (ℓ > θ, weight 2, if known): chaotic if the chaos votes outweigh the
+/// regular ones. A tie goes to the 0–1 test, the direct test of chaos for deterministic dynamics
+/// (which step 0 has established): this is what reads the Rössler attractor and Ueda's
+/// Duffing oscillator, whose spectra are line-dominated, as chaotic when the data's λ is
+/// declined. With a supplied λ a tie arises only when the 0–1 test reads regular (λ's 2
+/// against the other two), so model runs read a tie as regular, as before.
 ///
 /// `reason` starts with the class and names the deciding test ("decided by the Lyapunov
-/// exponent" or "by vote a:b"), then lists every test's evidence.
+/// exponent", "by vote a:b", "decided by the surrogate test" or "decided by the line
+/// spectrum"), then lists every test's evidence, including, for measured signals, the
+/// embedding, the surrogates and the observable of the 0–1 test.
 ///
 /// ```
 /// use freeplay_classify::{classify, ClassifyOptions, ResponseClass, ResponseInput};
@@ -469,30 +499,10 @@ pub fn classify(
     let env = envelope(&section);
     out.growth_rate = env.as_ref().map_or(0.0, |e| e.growth_rate);
     let sigma = noise_sigma(ys);
-    let mut k_note = String::new();
-    if let Some(zo) = &opts.zero_one {
-        let maxima = section.max_values();
-        let k_sec = if maxima.len() >= zo.min_points {
-            Some(zero_one_test_noisy(&maxima, section.noise_var, zo)?.k)
-        } else {
-            None
-        };
-        let strobe = strobe_sequence(ts, ys, spec.dominant_frequency);
-        let k_strobe = if strobe.len() >= zo.min_points {
-            Some(zero_one_test_noisy(&strobe, sigma * sigma, zo)?.k)
-        } else {
-            None
-        };
-        out.zero_one_k = match (k_sec, k_strobe) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        };
-        k_note = format!(
-            "0-1 K on section maxima {}, on y sampled every quarter period {}",
-            k_sec.map_or("n/a".into(), |k| format!("{k:.2}")),
-            k_strobe.map_or("n/a".into(), |k| format!("{k:.2}"))
-        );
-    }
+    // The model runs' 0–1 test (section maxima and quarter-period samples), computed only
+    // where it is reported: every class but an aperiodic response without a supplied
+    // exponent, which takes the data's own test instead.
+    let model_k = || model_zero_one(&section, ts, ys, spec.dominant_frequency, sigma, &opts);
 
     // 1. At rest.
     let a0 = if i0 >= 2 {
@@ -519,6 +529,7 @@ pub fn classify(
             "at rest: steady half peak-to-peak {amplitude:.3e} <= max({} x initial {a0:.3e}, {} x noise {sigma:.2e}); settles near {mean:.4}",
             opts.rest_tol, opts.noise_factor
         );
+        out.zero_one_k = model_k()?.0;
         return Ok(out);
     }
 
@@ -528,6 +539,7 @@ pub fn classify(
             if e.r_squared >= opts.growth_r_squared
                 && e.log_change.abs() > opts.growth_log_change =>
         {
+            out.zero_one_k = model_k()?.0;
             return Ok(trend(out, e, &opts));
         }
         None => {
@@ -539,6 +551,7 @@ pub fn classify(
                     need: 4,
                 });
             }
+            out.zero_one_k = model_k()?.0;
             return Ok(non_oscillatory(out, ts, ys, &opts));
         }
         _ => {}
@@ -548,11 +561,14 @@ pub fn classify(
     let tol = opts.cluster_tol * (hi - lo);
     let pe = detect_period(&section, tol, opts.max_period, opts.match_fraction);
     if let Some(p) = pe.period {
+        out.zero_one_k = model_k()?.0;
         return Ok(periodic(out, &section, &pe, p, &opts));
     }
 
     // 4. Aperiodic: chaos or quasi-periodicity (or, for a measured signal, noise).
     if input.lyapunov.is_some() {
+        let (k, k_note) = model_k()?;
+        out.zero_one_k = k;
         return Ok(aperiodic(out, &spec, &pe, &opts, &k_note, None));
     }
     let data = DataEvidence::compute(ts, ys, &spectrum, &section, sigma, &opts);
@@ -565,7 +581,44 @@ pub fn classify(
         out.largest_lyapunov = Some(l);
         out.lyapunov_source = Some(LyapunovSource::Data);
     }
-    Ok(aperiodic(out, &spec, &pe, &opts, &k_note, Some(&data)))
+    Ok(aperiodic(out, &spec, &pe, &opts, "", Some(&data)))
+}
+
+/// The 0–1 test of model runs: noise-corrected K on the section maxima and on y sampled
+/// every quarter of the dominant period `f`, the smaller of the two, with a note.
+fn model_zero_one(
+    section: &Section,
+    ts: &[f64],
+    ys: &[f64],
+    f: f64,
+    sigma: f64,
+    opts: &ClassifyOptions,
+) -> Result<(Option<f64>, String), ClassifyError> {
+    let Some(zo) = &opts.zero_one else {
+        return Ok((None, String::new()));
+    };
+    let maxima = section.max_values();
+    let k_sec = if maxima.len() >= zo.min_points {
+        Some(zero_one_test_noisy(&maxima, section.noise_var, zo)?.k)
+    } else {
+        None
+    };
+    let strobe = strobe_sequence(ts, ys, f);
+    let k_strobe = if strobe.len() >= zo.min_points {
+        Some(zero_one_test_noisy(&strobe, sigma * sigma, zo)?.k)
+    } else {
+        None
+    };
+    let k = match (k_sec, k_strobe) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    };
+    let note = format!(
+        "0-1 K on section maxima {}, on y sampled every quarter period {}",
+        k_sec.map_or("n/a".into(), |k| format!("{k:.2}")),
+        k_strobe.map_or("n/a".into(), |k| format!("{k:.2}"))
+    );
+    Ok((k, note))
 }
 
 /// Lag-1 autocorrelation of a series (0 for a constant one).
@@ -631,7 +684,9 @@ impl DataEvidence {
         // signal, while which shallow extrema enter the section depends on the
         // hysteresis), else the section.
         let (mut k, mut k_observable) = (None, None);
-        if let (Some(zo), Some(pr)) = (&opts.zero_one, &prep) {
+        // Not needed (and not computed) for a signal shown to be linear noise.
+        let noise = surrogates.as_ref().is_some_and(|s| !s.rejects_linear);
+        if let (Some(zo), Some(pr), false) = (&opts.zero_one, &prep, noise) {
             let phi: Vec<f64> = pr.full.iter().step_by(pr.tau_full).copied().collect();
             // Noise correction only where the second-difference estimate is valid (an
             // oversampled series); in units of the standardised series.

@@ -6,6 +6,13 @@
 //! a companion trajectory, the largest Lyapunov exponent ([`lyapunov`]) — and combines them
 //! into a [`ResponseClass`] with an auditable [`Classification`] ([`classify()`]).
 //!
+//! A signal without a model (a measured record, another code's output) is classified from
+//! the data alone: a delay embedding with the delay and dimension chosen from the data
+//! ([`embedding`]), the largest Lyapunov exponent from the divergence of nearest
+//! neighbours ([`divergence`]), the 0–1 test on a non-oversampled observable, and a
+//! surrogate-data test against linear noise ([`surrogate`]). The decision rule, one for
+//! model runs and measured signals, is written down at [`classify()`].
+//!
 //! The signal is a deviation from the symmetric equilibrium at 0 (so an asymmetric
 //! period-1 orbit is "periodic", not an LCO). Times are in any unit; `frequency_hz` is in
 //! cycles per that unit.

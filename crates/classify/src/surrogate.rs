@@ -43,7 +43,7 @@ const ITERATIONS: usize = 20;
 /// Neighbours averaged by the predictor.
 const NEIGHBOURS: usize = 5;
 /// Largest number of predicted points.
-const QUERIES: usize = 1000;
+const QUERIES: usize = 600;
 /// Largest embedding dimension of the predictor (noise inflates Cao's dimension; the
 /// prediction error needs only an embedding that separates the dynamics' states).
 const MAX_PREDICTOR_DIMENSION: usize = 5;

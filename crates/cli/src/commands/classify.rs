@@ -1,5 +1,11 @@
 //! `freeplay classify --input SERIES.csv --column NAME [--time-column t] [--transient T]
-//! [--json]`: classify a user's own signal (simulation or wind-tunnel record).
+//! [--json]`: classify a user's own signal (simulation or wind-tunnel record) from the
+//! data alone: an aperiodic signal is embedded (delay and dimension from the data), its
+//! largest Lyapunov exponent estimated from the divergence of nearest neighbours, and
+//! tested against linear-noise surrogates (see `freeplay_classify::classify`). `--json`
+//! prints the whole `Classification` (`reason`, `largest_lyapunov`, `lyapunov_source`
+//! — `"data"` here —, `embedding`, `data_lyapunov`, `surrogates`, `zero_one_observable`,
+//! ...) plus the file's details.
 
 use std::path::{Path, PathBuf};
 
@@ -177,9 +183,42 @@ fn summary(args: &Args, s: &Series, transient: f64, analysed: usize, c: &Classif
         (None, true) => "quasi-periodic, no period".into(),
         (None, false) => "no period".into(),
     };
-    let lyap = match c.largest_lyapunov {
-        Some(l) => format!("{l:.4e} per unit of `{}`", args.time_column),
-        None => "not known".into(),
+    let source = c
+        .lyapunov_source
+        .and_then(|s| serde_json::to_value(s).ok())
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default();
+    let lyap = match (c.largest_lyapunov, &c.data_lyapunov) {
+        (Some(l), _) => format!("{l:.4e} per unit of `{}` ({source})", args.time_column),
+        (None, Some(d)) => format!("not known (from the data: {})", d.note),
+        (None, None) => "not known".into(),
+    };
+    let embedding = match &c.embedding {
+        Some(e) => format!(
+            "\nembedding:  delay {} ({} samples of {}), dimension {}, Theiler window {} samples",
+            short(e.delay),
+            e.delay_samples,
+            short(e.dt),
+            e.dimension,
+            e.theiler_window
+        ),
+        None => String::new(),
+    };
+    let surrogates = match &c.surrogates {
+        Some(t) => format!(
+            "\nsurrogates: prediction error {:.3} vs {:.3} +- {:.3} over {} surrogates ({:.1} sigma): {}",
+            t.data,
+            t.surrogate_mean,
+            t.surrogate_std,
+            t.surrogates,
+            t.sigmas,
+            if t.rejects_linear {
+                "nonlinear determinism"
+            } else {
+                "consistent with linear noise"
+            }
+        ),
+        None => String::new(),
     };
     let k = c
         .zero_one_k
@@ -189,7 +228,7 @@ fn summary(args: &Args, s: &Series, transient: f64, analysed: usize, c: &Classif
          class:      {class} ({period})\n\
          amplitude:  {:.6} (half peak-to-peak), mean {:.6}, max |y| {:.6}\n\
          frequency:  {:.6} cycles per unit of `{}` (dominant)\n\
-         chaos:      largest Lyapunov exponent {lyap}; 0-1 test K {k}; broadband fraction {:.3}\n\
+         chaos:      largest Lyapunov exponent {lyap}; 0-1 test K {k}; broadband fraction {:.3}{embedding}{surrogates}\n\
          confidence: {:.3}\n\
          reason:     {}",
         args.input.display(),
