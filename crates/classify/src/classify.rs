@@ -581,8 +581,51 @@ pub fn classify(
         out.largest_lyapunov = Some(l);
         out.lyapunov_source = Some(LyapunovSource::Data);
     }
-    Ok(aperiodic(out, &spec, &pe, &opts, "", Some(&data)))
+    let c = aperiodic(out, &spec, &pe, &opts, "", Some(&data));
+    // A regular verdict without incommensurate lines on a visibly noisy record (sampling
+    // noise above 1 % of the amplitude, far above the ~0.2 % that second differences of a
+    // smooth record at 40 samples per cycle read): a periodic orbit whose section the
+    // noise keeps from repeating within the cluster tolerance, not a torus. Look for its
+    // period with the tolerance widened by NOISY_CLUSTER_FACTOR.
+    let noisy = sigma > 0.01 * amplitude;
+    if c.class == ResponseClass::Periodic && spec.incommensurate.is_empty() && noisy {
+        let loose = ClassifyOptions {
+            cluster_tol: (NOISY_CLUSTER_FACTOR * opts.cluster_tol).min(0.5),
+            ..opts.clone()
+        };
+        let pe = detect_period(
+            &section,
+            loose.cluster_tol * (hi - lo),
+            opts.max_period,
+            opts.match_fraction,
+        );
+        let mut c = match pe.period {
+            Some(p) => periodic(Classification { quasi_periodic: false, ..c }, &section, &pe, p, &loose),
+            None => Classification {
+                quasi_periodic: false,
+                reason: format!(
+                    "periodic in noise (commensurate lines; no period <= {} even within {} of peak-to-peak): {}",
+                    opts.max_period, loose.cluster_tol, c.reason
+                ),
+                ..c
+            },
+        };
+        if pe.period.is_some() {
+            c.reason = format!(
+                "in noise (sampling noise {sigma:.2e} > 1% of the amplitude; section tolerance widened {NOISY_CLUSTER_FACTOR}x), {}",
+                c.reason
+            );
+        }
+        return Ok(c);
+    }
+    Ok(c)
 }
+
+/// Factor by which the section's cluster tolerance is widened to find the period of a
+/// noisy periodic record (5 % noise on a period-n orbit moves its section points by a few
+/// % of the peak-to-peak range, past the default 2 %; 4x merges the close clusters of
+/// Rössler's period 4 into a false period 2, 3x does not).
+pub const NOISY_CLUSTER_FACTOR: f64 = 3.0;
 
 /// The 0–1 test of model runs: noise-corrected K on the section maxima and on y sampled
 /// every quarter of the dominant period `f`, the smaller of the two, with a note.
