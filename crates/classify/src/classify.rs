@@ -412,11 +412,18 @@ fn mean_of(v: &[f64]) -> f64 {
 /// **2. Otherwise** (θ < ℓ ≤ c·θ, or no λ) a weighted vote of the broadband fraction
 /// (≥ `broadband_chaos` votes chaos, weight 1), the 0–1 test (K ≥ `zero_one_chaos`,
 /// weight 1) and λ (ℓ > θ, weight 2, if known): chaotic if the chaos votes outweigh the
-/// regular ones. A tie goes to the 0–1 test, the direct test of chaos for deterministic dynamics
-/// (which step 0 has established): this is what reads the Rössler attractor and Ueda's
-/// Duffing oscillator, whose spectra are line-dominated, as chaotic when the data's λ is
-/// declined. With a supplied λ a tie arises only when the 0–1 test reads regular (λ's 2
-/// against the other two), so model runs read a tie as regular, as before.
+/// regular ones. A tie goes to the 0–1 test, the direct test of chaos for deterministic
+/// dynamics (which step 0 has established); read as regular, a tie made line-dominated
+/// chaos (the Rössler attractor, Ueda's Duffing oscillator: broadband fraction near 0.05,
+/// K ≈ 0.9) quasi-periodic. With a supplied λ a tie arises only when the 0–1 test reads
+/// regular (λ's 2 against the other two), so model runs read a tie as regular, as before.
+///
+/// **3. Noisy periodic records.** A regular verdict on a measured record with visible noise
+/// (second-difference noise > 1 % of the amplitude) and no incommensurate lines is a
+/// periodic orbit whose section the noise keeps from repeating, not a torus: its period is
+/// looked for with the cluster tolerance widened [`NOISY_CLUSTER_FACTOR`]× (reported if
+/// found, never a wrong one on the benchmark), else "periodic in noise" (`period: None`,
+/// `quasi_periodic: false`).
 ///
 /// `reason` starts with the class and names the deciding test ("decided by the Lyapunov
 /// exponent", "by vote a:b", "decided by the surrogate test" or "decided by the line
