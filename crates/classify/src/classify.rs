@@ -720,10 +720,15 @@ impl DataEvidence {
                 );
                 // The exponent is estimated only for a signal shown to be nonlinear
                 // deterministic (it is meaningless for noise, and costly).
-                let l = s
-                    .as_ref()
-                    .is_some_and(|s| s.rejects_linear)
-                    .then(|| data_lyapunov(pr));
+                let l = if s.as_ref().is_some_and(|s| s.rejects_linear) {
+                    data_lyapunov(pr)
+                } else {
+                    DataLyapunov::declined(
+                        "not estimated: the signal is not shown to be deterministic (surrogate test)",
+                        0,
+                    )
+                };
+                let l = Some(l);
                 (l, s)
             }
             None => (None, None),

@@ -40,6 +40,21 @@ pub struct DataLyapunov {
     pub pairs: usize,
 }
 
+impl DataLyapunov {
+    /// A declined estimate with its reason.
+    pub fn declined(note: impl Into<String>, pairs: usize) -> Self {
+        Self {
+            exponent: None,
+            note: note.into(),
+            fit_start: 0.0,
+            fit_end: 0.0,
+            r_squared: 0.0,
+            rise: 0.0,
+            pairs,
+        }
+    }
+}
+
 /// Line fit on y[a..=b] (x = index): (slope, intercept, rms residual, r²).
 fn fit(y: &[f64], a: usize, b: usize) -> (f64, f64, f64, f64) {
     let n = (b - a + 1) as f64;
@@ -117,15 +132,7 @@ pub(crate) fn divergence_curve(p: &Prepared, k_max: usize) -> (Vec<f64>, usize) 
 
 /// Fit the linear region of S(k) (sample step `dt`).
 pub(crate) fn fit_linear_region(s: &[f64], dt: f64, min_len: usize, pairs: usize) -> DataLyapunov {
-    let declined = |note: String| DataLyapunov {
-        exponent: None,
-        note,
-        fit_start: 0.0,
-        fit_end: 0.0,
-        r_squared: 0.0,
-        rise: 0.0,
-        pairs,
-    };
+    let declined = |note: String| DataLyapunov::declined(note, pairs);
     if s.len() < min_len + 2 || s.iter().any(|v| !v.is_finite()) || pairs < 50 {
         return declined(format!(
             "declined: too few neighbour pairs ({pairs}) or too short a divergence curve"

@@ -131,24 +131,35 @@ pub(crate) fn choose_delay(z: &[f64], acf: &[f64]) -> (usize, &'static str) {
     if acf.len() < 2 || acf[1] < (-1f64).exp() {
         return (1, "not oversampled (lag-1 autocorrelation < 1/e)");
     }
-    // Mutual information on at most 2^16 samples, lags up to n/20.
-    let zz = &z[z.len().saturating_sub(1 << 16)..];
-    let max_lag = (zz.len() / 20).max(2);
-    let mut prev = mutual_information(zz, 1);
-    let mut lag = 1;
-    while lag < max_lag {
-        let next = mutual_information(zz, lag + 1);
-        if next > prev {
-            return (lag, "first minimum of the mutual information");
-        }
-        prev = next;
-        lag += 1;
-    }
     let e = acf
         .iter()
         .position(|&r| r < (-1f64).exp())
         .unwrap_or(acf.len() - 1)
         .max(1);
+    // Mutual information on at most 2^16 samples, lags up to n/20 and up to 3× the 1/e
+    // lag of the autocorrelation (a minimum of the information comes before the linear
+    // memory is long gone: T/4 against 0.31 T for a sine; beyond, a "minimum" is a
+    // wiggle in the estimate's noise floor, as for linear noise, whose information only
+    // decays). The first minimum must hold against the next max(2, τ/2) lags: the
+    // histogram estimate wiggles from lag to lag (±0.03 nats for a sine), which would
+    // otherwise stop at a spurious early dip.
+    let zz = &z[z.len().saturating_sub(1 << 16)..];
+    let max_lag = (zz.len() / 20).min(3 * e).max(2);
+    let mut mi = vec![f64::NAN, mutual_information(zz, 1)];
+    let mut lag = 1;
+    while lag < max_lag {
+        let span = (lag / 2).max(2);
+        while mi.len() <= (lag + span).min(max_lag) {
+            let k = mi.len();
+            mi.push(mutual_information(zz, k));
+        }
+        let ahead = &mi[lag + 1..=(lag + span).min(max_lag)];
+        let falling = lag == 1 || mi[lag] <= mi[lag - 1];
+        if falling && ahead.iter().all(|&v| v >= mi[lag]) {
+            return (lag, "first minimum of the mutual information");
+        }
+        lag += 1;
+    }
     (
         e,
         "autocorrelation falls below 1/e (no mutual-information minimum)",
@@ -355,6 +366,64 @@ mod tests {
             let exact = (w * k as f64).cos() * (n - k) as f64 / n as f64;
             // Finite-N end effect of the mean-square normalisation is O(1/(Nω)) = 1e-3.
             assert!((rk - exact).abs() < 2e-3, "k {k}: {rk} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn delay_of_a_sine_is_a_quarter_period() {
+        // For x = sin(2πt/T) the mutual information of (x(t), x(t+τ)) is least at τ = T/4,
+        // where the pair lies on a circle (the longest of the ellipses it can lie on; at
+        // T/2 it is x and −x, fully dependent). T = 101.23 samples (incommensurate, so the
+        // phases fill the circle): T/4 = 25.3. The 16-bin estimate is jagged near its
+        // flat minimum (±0.03 nats between lags 18 and 32, measured), so ±3 samples.
+        let z: Vec<f64> = (0..20_000)
+            .map(|i| (std::f64::consts::TAU * i as f64 / 101.23).sin())
+            .collect();
+        let acf = autocorrelation(&z, 200);
+        let (tau, how) = choose_delay(&z, &acf);
+        assert!((tau as f64 - 25.3).abs() <= 3.0, "{tau} {how}");
+        assert!(how.contains("mutual information"));
+        // A map-like series (lag-1 autocorrelation < 1/e) gets τ = 1.
+        let h = crate::testutil::henon(1.4, 0.3, 5000, 1);
+        assert_eq!(choose_delay(&h, &autocorrelation(&h, 10)).0, 1);
+    }
+
+    #[test]
+    fn cao_dimension_of_lorenz_and_henon() {
+        // Cao (1997): the Lorenz x series needs d = 3 and the Hénon map d = 2; E2 ≈ 1 at
+        // every d for random data. Our rule (first d with E1 ≥ 0.9) gives Hénon 2 (E1(2) =
+        // 0.98) and Lorenz 3 or 4 depending on the delay: E1(3) = 0.84 at τ = 0.2 (here:
+        // 4), ≥ 0.9 at τ = 0.16 (the benchmark's: 3); E1 saturates slowly from below, so
+        // both are accepted. E2 of white noise: |E2 − 1| < 0.25 at d = 1..4 (a ratio of two
+        // 500-point means of |X − Y|, each with a relative standard error of 0.054, so
+        // 0.25 is ~3 standard errors of the ratio; measured up to 0.13).
+        let (_, x, _) = crate::testutil::integrate(
+            &crate::testutil::Lorenz,
+            &[1.0, 1.0, 1.0],
+            0.01,
+            100_000,
+            1,
+            0,
+        );
+        let x = &x[20_000..];
+        let m = x.iter().sum::<f64>() / x.len() as f64;
+        let p = prepare(x, 0.01, 1.0 / 0.75).unwrap();
+        eprintln!("lorenz: {:?}", p.embedding);
+        assert!(
+            (3..=4).contains(&p.embedding.dimension),
+            "{:?} (mean {m})",
+            p.embedding.cao_e1
+        );
+        let h = crate::testutil::henon(1.4, 0.3, 20_000, 1);
+        let p = prepare(&h, 1.0, 0.25).unwrap();
+        eprintln!("henon: {:?}", p.embedding);
+        assert_eq!(p.embedding.dimension, 2, "{:?}", p.embedding.cao_e1);
+        let mut r = crate::rng::SplitMix64::new(4);
+        let w: Vec<f64> = (0..20_000).map(|_| r.normal()).collect();
+        let p = prepare(&w, 1.0, 0.25).unwrap();
+        eprintln!("white: {:?}", p.embedding);
+        for e2 in &p.embedding.cao_e2[..4] {
+            assert!((e2 - 1.0).abs() < 0.25, "{:?}", p.embedding.cao_e2);
         }
     }
 
