@@ -741,6 +741,10 @@ impl DataEvidence {
         let (mut k, mut k_observable) = (None, None);
         // Not needed (and not computed) for a signal shown to be linear noise.
         let noise = surrogates.as_ref().is_some_and(|s| !s.rejects_linear);
+        if noise && opts.zero_one.is_some() {
+            k_observable =
+                Some("not computed: the signal is consistent with linear noise".to_string());
+        }
         if let (Some(zo), Some(pr), false) = (&opts.zero_one, &prep, noise) {
             let phi: Vec<f64> = pr.full.iter().step_by(pr.tau_full).copied().collect();
             // Noise correction only where the second-difference estimate is valid (an
