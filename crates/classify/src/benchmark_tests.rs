@@ -386,35 +386,47 @@ fn lyapunov_from_data_matches_published_values() {
     }
 }
 
+/// 50 seeds of one noise type (shorter records: 4000 samples): never chaotic.
+fn never_chaotic(kind: &str) {
+    for seed in 0..50u64 {
+        let (t, y) = match kind {
+            "white" => {
+                let mut r = SplitMix64::new(seed);
+                series((0..4000).map(|_| r.normal()).collect())
+            }
+            "ar1" => series(ar1(0.9, 4000, seed)),
+            _ => {
+                let y = noisy_oscillator(0.1, 1.0, 0.01, 4000, 10, seed);
+                ((0..y.len()).map(|i| i as f64 * 0.1).collect(), y)
+            }
+        };
+        let c = classify(
+            &ResponseInput::new(&t, &y).unwrap(),
+            &ClassifyOptions::default(),
+        )
+        .unwrap();
+        assert_ne!(
+            c.class,
+            ResponseClass::Chaotic,
+            "{kind} seed {seed}: {}",
+            c.reason
+        );
+    }
+}
+
 #[test]
 fn noise_is_never_chaotic() {
-    // 50 seeds of each noise type (shorter records: 4000 samples), never chaotic.
-    for seed in 0..50u64 {
-        for kind in ["white", "ar1", "noisy-oscillator"] {
-            let (t, y) = match kind {
-                "white" => {
-                    let mut r = SplitMix64::new(seed);
-                    series((0..4000).map(|_| r.normal()).collect())
-                }
-                "ar1" => series(ar1(0.9, 4000, seed)),
-                _ => {
-                    let y = noisy_oscillator(0.1, 1.0, 0.01, 4000, 10, seed);
-                    ((0..y.len()).map(|i| i as f64 * 0.1).collect(), y)
-                }
-            };
-            let c = classify(
-                &ResponseInput::new(&t, &y).unwrap(),
-                &ClassifyOptions::default(),
-            )
-            .unwrap();
-            assert_ne!(
-                c.class,
-                ResponseClass::Chaotic,
-                "{kind} seed {seed}: {}",
-                c.reason
-            );
-        }
-    }
+    never_chaotic("white");
+}
+
+#[test]
+fn ar1_noise_is_never_chaotic() {
+    never_chaotic("ar1");
+}
+
+#[test]
+fn noise_driven_oscillator_is_never_chaotic() {
+    never_chaotic("noisy-oscillator");
 }
 
 #[test]
