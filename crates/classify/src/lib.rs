@@ -6,6 +6,13 @@
 //! a companion trajectory, the largest Lyapunov exponent ([`lyapunov`]) — and combines them
 //! into a [`ResponseClass`] with an auditable [`Classification`] ([`classify()`]).
 //!
+//! A signal without a model (a measured record, another code's output) is classified from
+//! the data alone: a delay embedding with the delay and dimension chosen from the data
+//! ([`embedding`]), the largest Lyapunov exponent from the divergence of nearest
+//! neighbours ([`divergence`]), the 0–1 test on a non-oversampled observable, and a
+//! surrogate-data test against linear noise ([`surrogate`]). The decision rule, one for
+//! model runs and measured signals, is written down at [`classify()`].
+//!
 //! The signal is a deviation from the symmetric equilibrium at 0 (so an asymmetric
 //! period-1 orbit is "periodic", not an LCO). Times are in any unit; `frequency_hz` is in
 //! cycles per that unit.
@@ -50,22 +57,29 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+#[cfg(test)]
+mod benchmark_tests;
 pub mod classify;
+pub mod divergence;
+pub mod embedding;
 pub mod envelope;
 pub mod error;
 pub mod lyapunov;
 pub mod poincare;
 mod rng;
 pub mod spectrum;
+pub mod surrogate;
 #[cfg(test)]
 #[allow(dead_code)]
 mod testutil;
 pub mod zero_one;
 
 pub use classify::{
-    classify, Classification, ClassifyOptions, ResponseClass, ResponseInput,
-    LYAPUNOV_DECISIVE_FACTOR,
+    classify, Classification, ClassifyOptions, LyapunovSource, ResponseClass, ResponseInput,
+    LYAPUNOV_DECISIVE_FACTOR, SURROGATE_SEED,
 };
+pub use divergence::DataLyapunov;
+pub use embedding::Embedding;
 pub use envelope::{envelope, Envelope};
 pub use error::ClassifyError;
 pub use lyapunov::{
@@ -73,4 +87,7 @@ pub use lyapunov::{
 };
 pub use poincare::{detect_period, PeriodEstimate, Section, SectionPoint};
 pub use spectrum::{spectral_features, SpectralFeatures, SpectralPeak, Spectrum, SpectrumOptions};
-pub use zero_one::{zero_one_test, zero_one_test_noisy, ZeroOneOptions, ZeroOneResult};
+pub use surrogate::SurrogateTest;
+pub use zero_one::{
+    zero_one_test, zero_one_test_modified, zero_one_test_noisy, ZeroOneOptions, ZeroOneResult,
+};

@@ -4,7 +4,7 @@
 
 use freeplay_classify::{
     classify, largest_lyapunov_flow, Classification, ClassifyOptions, FlowLyapunovOptions,
-    ResponseClass, ResponseInput, Section, SectionPoint,
+    LyapunovSource, ResponseClass, ResponseInput, Section, SectionPoint,
 };
 
 use crate::error::ModelError;
@@ -144,10 +144,10 @@ pub struct Response {
     pub poincare: Vec<f64>,
     /// The classifier's full result, when it ran.
     pub classification: Option<Classification>,
-    /// Where the classifier's Lyapunov exponent came from: `"tangent_flow"` (the exact
-    /// propagator's linearisation) or `"two_trajectories"` (Benettin with a companion
-    /// trajectory); `None` when none was computed.
-    pub lyapunov_source: Option<&'static str>,
+    /// Where the classifier's Lyapunov exponent came from: the exact propagator's tangent
+    /// flow, Benettin's companion trajectory (Verner), or the data; `None` when none was
+    /// computed.
+    pub lyapunov_source: Option<LyapunovSource>,
     /// Why the class is what it is, or why there is none.
     pub note: String,
 }
@@ -261,14 +261,14 @@ pub fn respond_from(
     );
     let mut classify_options = options.classify.clone();
     classify_options.transient_time = Some(options.transient);
-    let run_classifier = |lyapunov: Option<f64>| {
+    let run_classifier = |lyapunov: Option<(f64, LyapunovSource)>| {
         ResponseInput::new(&t, &y).and_then(|input| {
             let mut input = match &section {
                 Ok(s) => input.with_section(s.clone()),
                 Err(_) => input,
             };
-            if let Some(l) = lyapunov {
-                input = input.with_lyapunov(l);
+            if let Some((l, source)) = lyapunov {
+                input = input.with_lyapunov_from(l, source);
             }
             classify(&input, &classify_options)
         })
@@ -283,8 +283,14 @@ pub fn respond_from(
             Integrator::Verner => two_trajectory_exponent(ss, &simulation, settings, options.rtol),
         };
         if let Some((exponent, source)) = exponent {
-            result = run_classifier(Some(exponent));
+            result = run_classifier(Some((exponent, source)));
             lyapunov_source = Some(source);
+        }
+    }
+    // The classifier's own record wins (it may have measured one from the data).
+    if let Ok(c) = &result {
+        if c.largest_lyapunov.is_some() {
+            lyapunov_source = c.lyapunov_source.or(lyapunov_source);
         }
     }
     let (class, period, frequency_hz, classification, note) = match result {
@@ -347,11 +353,13 @@ fn tangent_exponent(
     x0: &nalgebra::DVector<f64>,
     options: &SimulationOptions,
     transient: f64,
-) -> Option<(f64, &'static str)> {
+) -> Option<(f64, LyapunovSource)> {
     let (_, lyapunov) =
         simulate_with_tangents(ss, x0, options, TangentRequest::Largest, transient).ok()?;
     let exponent = *lyapunov?.exponents.first()?;
-    exponent.is_finite().then_some((exponent, "tangent_flow"))
+    exponent
+        .is_finite()
+        .then_some((exponent, LyapunovSource::TangentFlow))
 }
 
 /// The two-trajectory Benettin estimate from the end of the run (the Verner path).
@@ -360,7 +368,7 @@ fn two_trajectory_exponent(
     simulation: &Simulation,
     settings: &LyapunovSettings,
     rtol: f64,
-) -> Option<(f64, &'static str)> {
+) -> Option<(f64, LyapunovSource)> {
     let state: Vec<f64> = simulation.final_state.iter().copied().collect();
     let norm = simulation.final_state.norm();
     let mut flow = AeroFlow {
@@ -379,7 +387,7 @@ fn two_trajectory_exponent(
     estimate
         .exponent
         .is_finite()
-        .then_some((estimate.exponent, "two_trajectories"))
+        .then_some((estimate.exponent, LyapunovSource::TwoTrajectories))
 }
 
 #[cfg(test)]
@@ -497,7 +505,11 @@ mod tests {
         let c = respond(&airfoil, &ss, 1.0, &options).unwrap();
         assert_eq!(c.class, Some(ResponseClass::Chaotic), "{}", c.note);
         let lambda = c.classification.as_ref().unwrap().largest_lyapunov.unwrap();
-        assert_eq!(c.lyapunov_source, Some("tangent_flow"));
+        assert_eq!(c.lyapunov_source, Some(LyapunovSource::TangentFlow));
+        assert_eq!(
+            c.classification.as_ref().unwrap().lyapunov_source,
+            Some(LyapunovSource::TangentFlow)
+        );
         assert!(lambda / c.frequency_hz.unwrap() > 0.1, "λ = {lambda}");
     }
 
