@@ -183,3 +183,67 @@ fn the_fold_lies_in_the_follow_down_bracket() {
     eprintln!("fold {fold:.4} m/s in ({lo:.2}, {hi:.2}]?");
     assert!(fold > lo && fold <= hi + 1e-9, "{fold} not in ({lo}, {hi}]");
 }
+
+/// The K_α = 800 section (α₀/s = 1), whose time responses read period 2 up to 200 m/s,
+/// quasi-periodic at 200.5 and chaotic from 201 m/s (docs/validation.md, brute force in
+/// 0.5 m/s steps): the orbit the 190 m/s response settles on is one asymmetric orbit with
+/// two unequal pitch maxima per period (signature `U G`, the period-2 of the classifier).
+/// Continued upwards it stays stable until a complex pair of multipliers leaves the unit
+/// circle — a Neimark–Sacker bifurcation, the torus route to the chaos above — between
+/// 200 and 201 m/s; at 200 m/s its max|α|/s equals the time response's (its largest
+/// located α̇ = 0 point on a 20-s record after 19 s: its largest non-trivial multiplier
+/// is 0.985 there, so the response approaches the orbit slowly — 2.7e-5 apart after 3 s)
+/// to 1e-6.
+#[test]
+fn ka800_orbit_loses_stability_by_neimark_sacker_before_the_chaos() {
+    let airfoil = seed("rigid", 800);
+    let rfa = airfoil.fit_rfa(0.0).unwrap();
+    let orbit = orbit_from_run(&airfoil, &rfa, 190.0, 1.0, &ResponseOptions::default()).unwrap();
+    assert_eq!(orbit.signature(), "U G");
+    let options = ContinuationOptions {
+        speed_range: (185.0, 215.0),
+        max_points: 120,
+        ..ContinuationOptions::default()
+    };
+    let branch = follow(&airfoil, &rfa, &orbit, &options).unwrap();
+    let first = branch
+        .bifurcations
+        .iter()
+        .find(|b| b.kind != "fold")
+        .copied()
+        .unwrap();
+    eprintln!("K_α 800: {:?}", branch.bifurcations);
+    assert_eq!(first.kind, "neimark_sacker");
+    assert!(
+        first.velocity > 200.0 && first.velocity < 201.0,
+        "{first:?}"
+    );
+    let at_200 = orbit_from_run(&airfoil, &rfa, 200.0, 1.0, &ResponseOptions::default()).unwrap();
+    let ss = system_at(&airfoil, &rfa, 200.0).unwrap();
+    let summary = summarize(&ss, &at_200).unwrap();
+    let long = respond(
+        &airfoil,
+        &ss,
+        1.0,
+        &ResponseOptions {
+            duration: 20.0,
+            transient: 19.0,
+            ..ResponseOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(long.period, Some(2));
+    let time_domain = long
+        .simulation
+        .poincare
+        .iter()
+        .filter(|p| p.t > 19.0)
+        .map(|p| p.alpha.abs())
+        .fold(0.0, f64::max)
+        / ss.gap;
+    eprintln!(
+        "200 m/s: orbit {} vs time domain {time_domain}",
+        summary.pitch_amplitude_ratio
+    );
+    assert!((summary.pitch_amplitude_ratio - time_domain).abs() < 1e-6 * time_domain);
+}
