@@ -91,8 +91,61 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     }
 }
 
-/// Mean-square displacement M_c(n), n = 1..=ncut, of the translation variables of `phi`.
+/// Mean-square displacement M_c(n), n = 1..=ncut, of the translation variables of `phi`:
+/// with `z_j = p_c(j) + i q_c(j)`, `M_c(l) = (1/m) Σ_{j<m} |z_{j+l} − z_j|²`, `m = N − l`,
+/// expanded as `Σ|z_{j+l}|² + Σ|z_j|² − 2 Re Σ z_{j+l} z̄_j`: the squares from prefix sums,
+/// the cross term for every lag at once as the autocorrelation of `z` by FFT
+/// (`IFFT |FFT z|²`, zero-padded against wrap-around). O(N log N) instead of the direct
+/// O(N · ncut) sum ([`msd_direct`], the control it is tested against); `e^{ijc}` by
+/// rotation, re-anchored every 64 steps.
 fn msd(phi: &[f64], c: f64, ncut: usize) -> Vec<f64> {
+    use rustfft::{num_complex::Complex, FftPlanner};
+    thread_local! {
+        static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
+    }
+    let n = phi.len();
+    let len = (2 * n).next_power_of_two();
+    let mut w = vec![Complex::new(0.0, 0.0); len];
+    let (sin, cos) = c.sin_cos();
+    let step = Complex::new(cos, sin);
+    let mut rotation = step;
+    let mut z = Complex::new(0.0, 0.0);
+    // w_j = z_j for j = 0 … n − 1 (z_0 = 0); z_n is never paired (j + l < n).
+    for j in 0..n - 1 {
+        z += rotation * phi[j];
+        w[j + 1] = z;
+        rotation = if j % 64 == 63 {
+            Complex::from_polar(1.0, (j + 2) as f64 * c)
+        } else {
+            rotation * step
+        };
+    }
+    let mut prefix = vec![0.0; n + 1];
+    for j in 0..n {
+        prefix[j + 1] = prefix[j] + w[j].norm_sqr();
+    }
+    let (forward, inverse) = PLANNER.with(|p| {
+        let mut p = p.borrow_mut();
+        (p.plan_fft_forward(len), p.plan_fft_inverse(len))
+    });
+    forward.process(&mut w);
+    for v in w.iter_mut() {
+        *v = Complex::new(v.norm_sqr(), 0.0);
+    }
+    inverse.process(&mut w);
+    let scale = 1.0 / len as f64;
+    (1..=ncut)
+        .map(|l| {
+            let m = n - l;
+            let squares = (prefix[n] - prefix[l]) + prefix[m];
+            (squares - 2.0 * w[l].re * scale).max(0.0) / m as f64
+        })
+        .collect()
+}
+
+/// The direct O(N · ncut) mean-square displacement: the control [`msd`] is checked against.
+#[cfg(test)]
+fn msd_direct(phi: &[f64], c: f64, ncut: usize) -> Vec<f64> {
     let n = phi.len();
     let mut p = vec![0.0; n + 1];
     let mut q = vec![0.0; n + 1];
@@ -275,6 +328,31 @@ mod tests {
         assert!(chaos.k > 0.9, "{chaos:?}");
         assert!(p4.k < 0.1, "{p4:?}");
         assert!(qp.k < 0.1, "{qp:?}");
+    }
+
+    /// The FFT mean-square displacement against the direct sum, exhaustively over lengths
+    /// (odd, even, powers of two), frequencies and signal kinds (a rotation with a mean, the
+    /// chaotic logistic map): agreement to 1e-9 of the largest M (round-off of the prefix
+    /// sums and the FFT: measured ≤ 1e-12).
+    #[test]
+    fn fft_msd_equals_the_direct_sum() {
+        let mut worst = 0.0f64;
+        for n in [100, 257, 512, 1000, 2000] {
+            let rotation: Vec<f64> = (0..n).map(|j| 1.0 + (0.7 * j as f64).cos()).collect();
+            for phi in [rotation, logistic(4.0, n)] {
+                for c in [0.7, 1.3, 2.2] {
+                    let ncut = n / 10;
+                    let fast = msd(&phi, c, ncut);
+                    let direct = msd_direct(&phi, c, ncut);
+                    let top = direct.iter().copied().fold(0.0, f64::max);
+                    for (a, b) in fast.iter().zip(&direct) {
+                        worst = worst.max((a - b).abs() / top);
+                    }
+                }
+            }
+        }
+        eprintln!("FFT vs direct MSD: worst {worst:e} of the largest M");
+        assert!(worst < 1e-9, "{worst:e}");
     }
 
     #[test]
