@@ -333,6 +333,12 @@ impl freeplay_classify::Flow for AeroFlow<'_> {
     }
 }
 
+/// The output rows α, α̇, h, ḣ, w_le padded to `N`.
+fn output_rows<const N: usize>(ss: &StateSpace) -> [SVector<f64, N>; 5] {
+    let o = &ss.outputs;
+    [&o.alpha, &o.alpha_dot, &o.h, &o.h_dot, &o.w_le].map(padded_vector::<N>)
+}
+
 fn padded_matrix<const N: usize>(m: &nalgebra::DMatrix<f64>) -> SMatrix<f64, N, N> {
     let mut out = SMatrix::<f64, N, N>::zeros();
     out.view_mut((0, 0), (m.nrows(), m.ncols())).copy_from(m);
@@ -353,13 +359,7 @@ fn run<const N: usize>(
     let n = ss.size();
     let system = dead_band::<N>(ss);
     let start = padded_vector::<N>(x0);
-    let rows = [
-        padded_vector::<N>(&ss.outputs.alpha),
-        padded_vector::<N>(&ss.outputs.alpha_dot),
-        padded_vector::<N>(&ss.outputs.h),
-        padded_vector::<N>(&ss.outputs.h_dot),
-        padded_vector::<N>(&ss.outputs.w_le),
-    ];
+    let rows = output_rows::<N>(ss);
     let alpha_row = rows[0];
     let scale = x0.amax().max(f64::MIN_POSITIVE);
     let ode_options = Options::new(options.rtol, options.atol_ratio * scale)?;
@@ -406,17 +406,39 @@ fn run<const N: usize>(
             observers,
         )?
     };
-    Ok(Simulation {
-        stop: match outcome.reason {
-            StopReason::End => Stop::End,
-            StopReason::Bound => Stop::Divergent,
-        },
-        final_time: outcome.t,
+    Ok(Simulation::finished(
+        outcome.reason,
+        outcome.t,
         samples,
         poincare,
-        stats: outcome.stats,
-        final_state: DVector::from_iterator(n, outcome.x.iter().take(n).copied()),
-    })
+        outcome.stats,
+        &outcome.x.as_slice()[..n],
+    ))
+}
+
+impl Simulation {
+    /// The result of a run that ended for `reason` at `t` in `state` (the first `n`
+    /// components of the padded state).
+    fn finished(
+        reason: StopReason,
+        t: f64,
+        samples: Vec<Sample>,
+        poincare: Vec<PoincarePoint>,
+        stats: Stats,
+        state: &[f64],
+    ) -> Simulation {
+        Simulation {
+            stop: match reason {
+                StopReason::End => Stop::End,
+                StopReason::Bound => Stop::Divergent,
+            },
+            final_time: t,
+            samples,
+            poincare,
+            stats,
+            final_state: DVector::from_column_slice(state),
+        }
+    }
 }
 
 /// Collects samples and Poincaré points from the exact propagator.
@@ -462,13 +484,7 @@ fn run_exact<const N: usize>(
     let system = dead_band::<N>(ss);
     let flow = ExactFlow::new(&system, options.output_interval)?;
     let start = padded_vector::<N>(x0);
-    let rows = [
-        padded_vector::<N>(&ss.outputs.alpha),
-        padded_vector::<N>(&ss.outputs.alpha_dot),
-        padded_vector::<N>(&ss.outputs.h),
-        padded_vector::<N>(&ss.outputs.h_dot),
-        padded_vector::<N>(&ss.outputs.w_le),
-    ];
+    let rows = output_rows::<N>(ss);
     let mut samples = Vec::with_capacity((options.duration / options.output_interval) as usize + 2);
     let mut poincare = Vec::new();
     let mut tangents = match request {
@@ -499,17 +515,14 @@ fn run_exact<const N: usize>(
             measured_time: tangents.measured_time(),
             mean_trace: outcome.mean_trace(&flow),
         });
-    let simulation = Simulation {
-        stop: match outcome.reason {
-            StopReason::End => Stop::End,
-            StopReason::Bound => Stop::Divergent,
-        },
-        final_time: outcome.t,
+    let simulation = Simulation::finished(
+        outcome.reason,
+        outcome.t,
         samples,
         poincare,
-        stats: outcome.stats,
-        final_state: DVector::from_iterator(n, outcome.x.iter().take(n).copied()),
-    };
+        outcome.stats,
+        &outcome.x.as_slice()[..n],
+    );
     Ok((simulation, lyapunov))
 }
 

@@ -20,6 +20,38 @@ fn verner(
     simulate(ss, x0, &o).unwrap().final_state
 }
 
+/// The largest located |α|/s at α̇ = 0 of the response from α₀/s = `a0_ratio` after
+/// `transient` seconds of a `duration`-second record: the time domain's limit-cycle
+/// amplitude, free of the sample grid's error.
+fn time_domain_amplitude(
+    airfoil: &crate::Airfoil,
+    ss: &crate::statespace::StateSpace,
+    a0_ratio: f64,
+    duration: f64,
+    transient: f64,
+) -> (f64, crate::response::Response) {
+    let long = respond(
+        airfoil,
+        ss,
+        a0_ratio,
+        &ResponseOptions {
+            duration,
+            transient,
+            ..ResponseOptions::default()
+        },
+    )
+    .unwrap();
+    let amplitude = long
+        .simulation
+        .poincare
+        .iter()
+        .filter(|p| p.t > transient)
+        .map(|p| p.alpha.abs())
+        .fold(0.0, f64::max)
+        / ss.gap;
+    (amplitude, long)
+}
+
 /// Stable orbits from the time domain (α₀/s = 5, the default 2-s record) at 160, 180 and
 /// 200 m/s, corrected by Newton: each closes — Verner at rtol 1e-12 from its start state
 /// over its period returns to it within 1e-7 of the state's size — and its max|α|/s equals
@@ -36,25 +68,7 @@ fn orbits_close_and_equal_the_time_domain_lco() {
         let x0 = &orbit.starts[0];
         let back = verner(&ss, x0, orbit.period());
         let closure = (&back - x0).amax() / x0.amax();
-        let long = respond(
-            &airfoil,
-            &ss,
-            5.0,
-            &ResponseOptions {
-                duration: 4.0,
-                transient: 3.0,
-                ..ResponseOptions::default()
-            },
-        )
-        .unwrap();
-        let time_domain = long
-            .simulation
-            .poincare
-            .iter()
-            .filter(|p| p.t > 3.0)
-            .map(|p| p.alpha.abs())
-            .fold(0.0, f64::max)
-            / ss.gap;
+        let (time_domain, _) = time_domain_amplitude(&airfoil, &ss, 5.0, 4.0, 3.0);
         eprintln!(
             "{u} m/s: {} period {:.6e} s, max|α|/s {:.8} (time domain {time_domain:.8}), closure {closure:.2e}, \
              stable {}, max |μ| {:.6}",
@@ -221,26 +235,8 @@ fn ka800_orbit_loses_stability_by_neimark_sacker_before_the_chaos() {
     let at_200 = orbit_from_run(&airfoil, &rfa, 200.0, 1.0, &ResponseOptions::default()).unwrap();
     let ss = system_at(&airfoil, &rfa, 200.0).unwrap();
     let summary = summarize(&ss, &at_200).unwrap();
-    let long = respond(
-        &airfoil,
-        &ss,
-        1.0,
-        &ResponseOptions {
-            duration: 20.0,
-            transient: 19.0,
-            ..ResponseOptions::default()
-        },
-    )
-    .unwrap();
+    let (time_domain, long) = time_domain_amplitude(&airfoil, &ss, 1.0, 20.0, 19.0);
     assert_eq!(long.period, Some(2));
-    let time_domain = long
-        .simulation
-        .poincare
-        .iter()
-        .filter(|p| p.t > 19.0)
-        .map(|p| p.alpha.abs())
-        .fold(0.0, f64::max)
-        / ss.gap;
     eprintln!(
         "200 m/s: orbit {} vs time domain {time_domain}",
         summary.pitch_amplitude_ratio
