@@ -118,6 +118,14 @@ fn bench(c: &mut Criterion) {
             },
         );
     }
+    {
+        use freeplay_core::simulate::{simulate, SimulationOptions};
+        let x0 = ss.initial_state(&airfoil, 2.0 * s).unwrap();
+        let options = SimulationOptions::new(2.0, 100.0 * s).unwrap();
+        c.bench_function("simulate exact rigid ka2400 180 m/s a0/s 2", |b| {
+            b.iter(|| simulate(&ss, &x0, &options).unwrap().stats.switches)
+        });
+    }
     c.bench_function("matvec 12x12", |b| b.iter(|| black_box(&m) * black_box(x)));
 }
 
