@@ -234,9 +234,9 @@ fn status_and_finalize_name_missing_chunks_and_failed_points() {
     assert!(stderr.contains("3 of 4 chunks missing"), "{stderr}");
     assert!(!dir.join("_SUCCESS").exists());
 
-    // The failing point makes shard 0's exit code 101; its row is reported by --status.
+    // The failing point makes shard 0's exit code 11; its row is reported by --status.
     let out = sweep(&[s, "--out", d, "--shard", "0/3", "--quiet"]);
-    assert_eq!(out.status.code(), Some(101), "{}", text(&out).1);
+    assert_eq!(out.status.code(), Some(11), "{}", text(&out).1);
     let out = sweep(&[s, "--out", d, "--shard", "2/3", "--quiet"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out).1);
     let status = status_json(&dir, &[]);

@@ -393,7 +393,7 @@ fn resume_after_kill_gives_the_uninterrupted_rows() {
 
 /// Points made to panic, to return an integration error and to hold a NaN (the spec's
 /// `inject_failures` test hook) are `failed` rows with the reason; every other row is the
-/// same as without the faults; exit code 100 + 3; no panic message on stderr.
+/// same as without the faults; exit code 10 + 3; no panic message on stderr.
 #[test]
 fn failed_points_are_isolated() {
     let grid = r#""velocity": {"values": [150, 200]}, "a0_ratio": {"values": [1, 2, 4]},
@@ -418,7 +418,7 @@ fn failed_points_are_isolated() {
         "--quiet",
     ]));
     let out = sweep(&[faulty.to_str().unwrap(), "--out", b.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(103), "stderr: {}", stderr(&out));
+    assert_eq!(out.status.code(), Some(13), "stderr: {}", stderr(&out));
     let log = stderr(&out);
     assert!(log.contains("3 point(s) failed"), "{log}");
     assert!(!log.contains("panicked"), "{log}");
@@ -456,7 +456,7 @@ fn failed_points_are_isolated() {
         b2.to_str().unwrap(),
         "--quiet",
     ]);
-    assert_eq!(quiet.status.code(), Some(103));
+    assert_eq!(quiet.status.code(), Some(13));
     assert!(quiet.stderr.is_empty() && quiet.stdout.is_empty());
     for d in [a, b, b2] {
         let _ = std::fs::remove_dir_all(d);

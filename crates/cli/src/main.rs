@@ -1,8 +1,11 @@
 //! `freeplay`: nonlinear aeroelastic analysis of airfoils with freeplay.
 //!
-//! Exit codes: 0 success, 2 bad input (unreadable or invalid file, bad arguments),
-//! 1 any other failure; `freeplay sweep` adds 3 (dataset incomplete, `--finalize`) and
-//! 100 + n (n points failed).
+//! Exit codes (see [`exit`] and the README): 0 success; 1 runtime failure (I/O, a full
+//! disk, a numerical failure of the whole command); 2 bad input (unreadable or invalid
+//! file, bad arguments, a resource limit); 3 dataset incomplete (`--finalize`); 4 another
+//! process is computing the same shard of the output directory; 10 + n for n = 1..=59
+//! failed sweep points (69 for 59 or more); 70 internal error (a caught panic: a bug).
+//! A Rust panic never escapes as 101.
 
 mod commands;
 mod input;
@@ -18,6 +21,41 @@ use clap::{Parser, Subcommand};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Resource limit: output samples per run (duration / output_interval).
+    #[arg(long, global = true, value_name = "N", default_value_t = freeplay_core::limits::DEFAULT_MAX_SAMPLES)]
+    max_samples: u64,
+    /// Resource limit: beam elements of a flexible model.
+    #[arg(long, global = true, value_name = "N", default_value_t = freeplay_core::limits::DEFAULT_MAX_ELEMENTS)]
+    max_elements: usize,
+    /// Resource limit: doublet-lattice boxes (chordwise × spanwise).
+    #[arg(long, global = true, value_name = "N", default_value_t = freeplay_core::limits::DEFAULT_MAX_BOXES)]
+    max_boxes: usize,
+    /// Resource limit: grid points of a sweep.
+    #[arg(long, global = true, value_name = "N", default_value_t = freeplay_core::limits::DEFAULT_MAX_POINTS)]
+    max_points: u64,
+    /// Resource limit: measured time of the Verner Lyapunov estimate, s.
+    #[arg(long, global = true, value_name = "S", default_value_t = freeplay_core::limits::DEFAULT_MAX_LYAPUNOV_TIME)]
+    max_lyapunov_time: f64,
+}
+
+/// The exit codes.
+pub mod exit {
+    /// Success.
+    pub const OK: u8 = 0;
+    /// Runtime failure: I/O, a full disk, a numerical failure of the whole command.
+    pub const RUNTIME: u8 = 1;
+    /// Bad input: file, JSON, field, argument, resource limit.
+    pub const INPUT: u8 = 2;
+    /// `--finalize`: the dataset is incomplete.
+    pub const INCOMPLETE: u8 = 3;
+    /// Another process holds the lock of the shard (same chunks, same directory).
+    pub const BUSY: u8 = 4;
+    /// n failed sweep points exit with `FAILED_BASE + min(n, FAILED_MAX)`: 11..=69.
+    pub const FAILED_BASE: u8 = 10;
+    /// The largest count the exit code tells (59 means 59 or more).
+    pub const FAILED_MAX: u8 = 59;
+    /// Internal error: a panic (a bug), caught and reported.
+    pub const INTERNAL: u8 = 70;
 }
 
 #[derive(Debug, Subcommand)]
@@ -56,10 +94,74 @@ fn restore_sigpipe() {
     }
 }
 
+thread_local! {
+    static PANIC: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Record a panic's message and location instead of printing Rust's default text; `main`
+/// reports it as an internal error (exit 70).
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "non-string panic payload".into());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        let text = format!("{message}{at}");
+        let main = std::thread::current().name() == Some("main");
+        if !main {
+            eprintln!(
+                "error: internal error in thread {:?}: {text}",
+                std::thread::current().name().unwrap_or("?")
+            );
+        }
+        PANIC.with(|p| *p.borrow_mut() = Some(text));
+    }));
+}
+
 fn main() -> ExitCode {
     restore_sigpipe();
+    install_panic_hook();
     let cli = Cli::parse();
-    let result = match cli.command {
+    if !(cli.max_lyapunov_time.is_finite() && cli.max_lyapunov_time > 0.0) {
+        eprintln!(
+            "error: --max-lyapunov-time must be a positive number of seconds, got {}",
+            cli.max_lyapunov_time
+        );
+        return ExitCode::from(exit::INPUT);
+    }
+    freeplay_core::limits::set(freeplay_core::limits::Limits {
+        max_samples: cli.max_samples,
+        max_elements: cli.max_elements,
+        max_boxes: cli.max_boxes,
+        max_points: cli.max_points,
+        max_lyapunov_time: cli.max_lyapunov_time,
+    });
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || run(cli.command))) {
+        Ok(code) => code,
+        Err(_) => {
+            let text = PANIC
+                .with(|p| p.borrow_mut().take())
+                .unwrap_or_else(|| "unknown panic".into());
+            eprintln!(
+                "error: internal error (a bug in freeplay, please report it): panicked: {text}"
+            );
+            ExitCode::from(exit::INTERNAL)
+        }
+    }
+}
+
+fn run(command: Command) -> ExitCode {
+    if std::env::var_os("FREEPLAY_TEST_PANIC").is_some() {
+        // Test hook of the exit-code contract: a panic must exit with 70, not 101.
+        panic!("FREEPLAY_TEST_PANIC is set");
+    }
+    let result = match command {
         Command::Modes(args) => commands::modes::run(&args),
         Command::Aero(args) => commands::aero::run(&args),
         Command::Flutter(args) => commands::flutter::run(&args),
@@ -82,9 +184,9 @@ fn main() -> ExitCode {
             }
             eprintln!("error: {error:#}");
             if error.downcast_ref::<input::InputError>().is_some() {
-                ExitCode::from(2)
+                ExitCode::from(exit::INPUT)
             } else {
-                ExitCode::from(1)
+                ExitCode::from(exit::RUNTIME)
             }
         }
     }

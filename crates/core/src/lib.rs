@@ -19,6 +19,7 @@ pub mod airfoil;
 pub mod error;
 pub mod flutter;
 pub mod freeplay;
+pub mod limits;
 pub mod model;
 pub mod response;
 pub mod simulate;

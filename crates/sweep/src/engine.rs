@@ -16,8 +16,8 @@ use nalgebra::DVector;
 
 use crate::error::SweepError;
 use crate::output::{
-    keys, part_number, part_path, read_footer, write_atomic, write_bifurcation, write_map,
-    BifurcationRow, Counts, MapRow, Status,
+    is_stale_temp, keys, part_number, part_path, read_footer, write_atomic, write_bifurcation,
+    write_map, BifurcationRow, Counts, MapRow, Status,
 };
 use crate::plan::{chunks, Branch, Chunk, Shard, Task};
 use crate::spec::{InjectionMode, Kind, Sweep};
@@ -338,8 +338,9 @@ pub(crate) fn scan(
     dir: &Path,
     table: &str,
     sweep: &Sweep,
-    chunk_count: usize,
+    all: &[Chunk],
 ) -> Result<BTreeMap<usize, Existing>, SweepError> {
+    let chunk_count = all.len();
     let mut found = BTreeMap::new();
     let path = dir.join(table);
     let entries = match std::fs::read_dir(&path) {
@@ -362,7 +363,7 @@ pub(crate) fn scan(
             ))
         };
         match read_footer(&file) {
-            Ok((kv, _)) => {
+            Ok((kv, rows)) => {
                 let fp = kv.get(keys::FINGERPRINT).map(String::as_str);
                 if fp != Some(sweep.fingerprint.as_str()) {
                     return Err(foreign(format!(
@@ -377,13 +378,23 @@ pub(crate) fn scan(
                     )));
                 }
                 let counts = kv.get(keys::COUNTS).and_then(|c| Counts::from_json(c));
-                found.insert(
-                    n,
-                    match counts {
-                        Some(c) => Existing::Valid(c),
-                        None => Existing::Damaged("no counts in its metadata".into()),
-                    },
-                );
+                // The rows actually in the file (its row groups), not only what the
+                // writer's metadata claims: a map chunk has one row per point.
+                let points = all[n].points() as i64;
+                let state = match counts {
+                    None => Existing::Damaged("no counts in its metadata".into()),
+                    Some(_) if table == "map" && rows != points => Existing::Damaged(format!(
+                        "{rows} rows in its row groups, the chunk has {points} points"
+                    )),
+                    Some(c) if table == "map" && c.total() as i64 != rows => {
+                        Existing::Damaged(format!(
+                            "its metadata counts {} rows, its row groups hold {rows}",
+                            c.total()
+                        ))
+                    }
+                    Some(c) => Existing::Valid(c),
+                };
+                found.insert(n, state);
             }
             Err(e) => {
                 found.insert(n, Existing::Damaged(e.to_string()));
@@ -393,7 +404,9 @@ pub(crate) fn scan(
     Ok(found)
 }
 
-/// Write `DIR/_SUCCESS` (JSON: name, fingerprint, version, chunks, points) atomically.
+/// Write `DIR/_SUCCESS` (JSON: name, fingerprint, version, chunks, points) atomically,
+/// unless a valid one for this sweep is already there (then nothing is written, so a
+/// complete dataset on read-only storage can be resumed or finalized).
 pub(crate) fn write_success(
     out: &Path,
     sweep: &Sweep,
@@ -407,7 +420,72 @@ pub(crate) fn write_success(
         "chunks": chunks,
         "points": points,
     });
-    write_atomic(&out.join("_SUCCESS"), &format!("{summary}\n"))
+    let path = out.join("_SUCCESS");
+    let present = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+    if present.is_some_and(|p| {
+        ["name", "fingerprint", "chunks", "points"]
+            .iter()
+            .all(|k| p.get(k) == summary.get(k))
+    }) {
+        return Ok(());
+    }
+    write_atomic(&path, &format!("{summary}\n"))
+}
+
+/// The chunk number of a temporary chunk file `.part-NNNNN.parquet.<pid>.tmp`.
+pub(crate) fn temp_chunk(name: &str) -> Option<usize> {
+    let (part, _) = name.strip_prefix('.')?.split_once(".parquet.")?;
+    part_number(&format!("{part}.parquet"))
+}
+
+/// Remove from `DIR/<table>/` the temporary files of `shard`'s chunks (complete or not)
+/// left by processes that no longer run; never those of a live writer (another shard's
+/// chunks are not touched: their writer may run on another node).
+pub(crate) fn remove_stale_temps(dir: &Path, shard: &Shard) {
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if is_stale_temp(&name) && temp_chunk(&name).is_some_and(|c| shard.owns(c)) {
+                let _ = std::fs::remove_file(entry.path());
+            }
+        }
+    }
+}
+
+/// The advisory lock of one shard of one output directory, held while the process runs
+/// (`flock` on `DIR/.lock-shard-K-of-N`; the kernel releases it when the process exits,
+/// however it exits, so a stale lock file is never a problem).
+pub(crate) struct ShardLock {
+    _file: std::fs::File,
+}
+
+/// Take `shard`'s lock in `out`, or fail with [`SweepError::Busy`] when another process
+/// holds it.
+pub(crate) fn lock_shard(out: &Path, shard: &Shard) -> Result<ShardLock, SweepError> {
+    use std::os::fd::AsRawFd;
+    let path = out.join(format!(".lock-shard-{}-of-{}", shard.index, shard.count));
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| SweepError::io(format!("opening {}", path.display()), e))?;
+    // SAFETY: flock on a file descriptor we own for the lifetime of `file`.
+    let r = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+    if r != 0 {
+        let e = std::io::Error::last_os_error();
+        if e.raw_os_error() == Some(libc::EWOULDBLOCK) {
+            return Err(SweepError::Busy(format!(
+                "another process is computing shard {shard} of {} (it holds {}); wait for it to finish, or use another --out or --shard",
+                out.display(),
+                path.display()
+            )));
+        }
+        return Err(SweepError::io(format!("locking {}", path.display()), e));
+    }
+    Ok(ShardLock { _file: file })
 }
 
 /// The tables of a sweep's dataset, the map table first.
@@ -437,7 +515,7 @@ pub fn run(
     let tables = tables(sweep);
     let mut existing = Vec::new();
     for table in tables {
-        existing.push(scan(out, table, sweep, all.len())?);
+        existing.push(scan(out, table, sweep, &all)?);
     }
     // A chunk is done when all its tables are valid files of this sweep.
     let done = |c: usize| -> Option<Counts> {
@@ -488,26 +566,23 @@ pub fn run(
         .build()
         .map_err(|e| SweepError::Other(format!("thread pool: {e}")))?;
 
-    // Nothing is written before this point.
-    for table in tables {
-        let dir = out.join(table);
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| SweepError::io(format!("creating {}", dir.display()), e))?;
-        if let Ok(entries) = std::fs::read_dir(&dir) {
-            // Temporary files left by a killed run of our chunks.
-            for entry in entries.flatten() {
-                let name = entry.file_name().to_string_lossy().into_owned();
-                let stale = name.strip_prefix('.').and_then(|n| {
-                    let (part, rest) = n.split_once(".parquet.")?;
-                    let c = part_number(&format!("{part}.parquet"))?;
-                    rest.ends_with(".tmp").then_some(c)
-                });
-                if stale.is_some_and(|c| pending.iter().any(|p| p.index == c)) {
-                    let _ = std::fs::remove_file(entry.path());
-                }
-            }
+    // Nothing is written before this point. A complete dataset being resumed is not
+    // written at all (read-only storage).
+    let _lock = if pending.is_empty() && out.join("_SUCCESS").exists() {
+        None
+    } else {
+        std::fs::create_dir_all(out)
+            .map_err(|e| SweepError::io(format!("creating {}", out.display()), e))?;
+        let lock = lock_shard(out, &options.shard)?;
+        for table in tables {
+            let dir = out.join(table);
+            std::fs::create_dir_all(&dir)
+                .map_err(|e| SweepError::io(format!("creating {}", dir.display()), e))?;
+            // Temporary files left by killed runs (their process no longer exists).
+            remove_stale_temps(&dir, &options.shard);
         }
-    }
+        Some(lock)
+    };
     let success = out.join("_SUCCESS");
     if !pending.is_empty() && success.exists() {
         std::fs::remove_file(&success)

@@ -25,6 +25,9 @@ pub enum SweepError {
         /// The error.
         message: String,
     },
+    /// Another process holds the lock of the shard being computed (exit code 4 in the CLI).
+    #[error("{0}")]
+    Busy(String),
     /// Shared set-up (aerodynamic fit) failed.
     #[error("{0}")]
     Other(String),

@@ -273,8 +273,8 @@ fn write_file(
         .file_name()
         .and_then(|n| n.to_str())
         .unwrap_or("part.parquet");
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let file = File::create(&tmp).map_err(|e| SweepError::io(context.clone(), e))?;
+    let tmp = TempFile::new(dir.join(format!(".{name}.{}.tmp", std::process::id())));
+    let file = File::create(&tmp.path).map_err(|e| SweepError::io(context.clone(), e))?;
     let mut writer = SerializedFileWriter::new(file, schema, Arc::new(props)).map_err(&perr)?;
     let mut group = writer.next_row_group().map_err(&perr)?;
     let mut columns = columns.into_iter();
@@ -325,8 +325,65 @@ fn write_file(
     file.sync_all()
         .map_err(|e| SweepError::io(context.clone(), e))?;
     drop(file);
-    std::fs::rename(&tmp, path).map_err(|e| SweepError::io(context.clone(), e))?;
+    tmp.rename_to(path)
+        .map_err(|e| SweepError::io(context.clone(), e))?;
     sync_dir(dir).map_err(|e| SweepError::io(context.clone(), e))
+}
+
+/// A temporary file removed when dropped unless renamed to its final name: every error
+/// path (a full disk, a panic unwinding) cleans it up.
+struct TempFile {
+    path: PathBuf,
+    renamed: bool,
+}
+
+impl TempFile {
+    fn new(path: PathBuf) -> TempFile {
+        TempFile {
+            path,
+            renamed: false,
+        }
+    }
+
+    fn rename_to(mut self, to: &Path) -> std::io::Result<()> {
+        std::fs::rename(&self.path, to)?;
+        self.renamed = true;
+        Ok(())
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if !self.renamed {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
+}
+
+/// The writer's process id in a temporary name `.NAME.<pid>.tmp`.
+pub fn temp_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?.strip_suffix(".tmp")?;
+    rest.rsplit_once('.')?.1.parse().ok()
+}
+
+/// Whether process `pid` is running (`kill(pid, 0)`: only `ESRCH` means it is not).
+pub fn process_alive(pid: u32) -> bool {
+    let Ok(pid) = libc::pid_t::try_from(pid) else {
+        return false;
+    };
+    if pid <= 0 {
+        return false;
+    }
+    // SAFETY: signal 0 sends nothing; it only checks that the process exists.
+    let r = unsafe { libc::kill(pid, 0) };
+    r == 0 || std::io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
+}
+
+/// Whether `name` in a table directory is a temporary chunk file left by a process that
+/// no longer runs (never one of a live writer, nor of this process).
+pub fn is_stale_temp(name: &str) -> bool {
+    name.starts_with(".part-")
+        && temp_pid(name).is_some_and(|pid| pid != std::process::id() && !process_alive(pid))
 }
 
 /// fsync a directory so a rename in it is durable.
@@ -397,11 +454,18 @@ pub fn part_number(name: &str) -> Option<usize> {
         .ok()
 }
 
-/// A chunk file's key–value metadata and row count (reads the footer only).
+/// A chunk file's key–value metadata and row count, the sum of its row groups' (reads the
+/// footer only).
 pub fn read_footer(path: &Path) -> Result<(BTreeMap<String, String>, i64), SweepError> {
     let context = format!("reading {}", path.display());
     let file = File::open(path).map_err(|e| SweepError::io(context.clone(), e))?;
     let reader = SerializedFileReader::new(file).map_err(parquet_error(&context))?;
+    let rows: i64 = reader
+        .metadata()
+        .row_groups()
+        .iter()
+        .map(|g| g.num_rows())
+        .sum();
     let meta = reader.metadata().file_metadata();
     let kv = meta
         .key_value_metadata()
@@ -411,7 +475,7 @@ pub fn read_footer(path: &Path) -> Result<(BTreeMap<String, String>, i64), Sweep
                 .collect()
         })
         .unwrap_or_default();
-    Ok((kv, meta.num_rows()))
+    Ok((kv, rows))
 }
 
 /// Write `text` to `path` atomically (temporary name, fsync, rename).
@@ -419,13 +483,13 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), SweepError> {
     let context = format!("writing {}", path.display());
     let dir = path.parent().unwrap_or(Path::new("."));
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("file");
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let tmp = TempFile::new(dir.join(format!(".{name}.{}.tmp", std::process::id())));
     let io = |e| SweepError::io(context.clone(), e);
-    let mut f = File::create(&tmp).map_err(io)?;
+    let mut f = File::create(&tmp.path).map_err(io)?;
     f.write_all(text.as_bytes()).map_err(io)?;
     f.sync_all().map_err(io)?;
     drop(f);
-    std::fs::rename(&tmp, path).map_err(io)?;
+    tmp.rename_to(path).map_err(io)?;
     sync_dir(dir).map_err(io)
 }
 

@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use freeplay_classify::ClassifyOptions;
+use freeplay_core::limits::Limits;
 use freeplay_core::response::{LyapunovSettings, ResponseOptions};
 use freeplay_core::simulate::Integrator;
 use freeplay_core::{Airfoil, ModelSpec};
@@ -58,6 +59,10 @@ pub struct SweepSpec {
     /// Test hook: make chosen points fail (see [`Injection`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub inject_failures: Vec<Injection>,
+    /// Resource limits raised for this sweep (each the larger of this and the CLI's, see
+    /// [`freeplay_core::limits`]); not part of the fingerprint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<Limits>,
 }
 
 fn default_duration() -> f64 {
@@ -113,7 +118,22 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// The grid's values; `field` names it in errors.
+    /// How many values the grid has (without building it); 0 when malformed.
+    pub fn len(&self) -> usize {
+        match (&self.values, self.count) {
+            (Some(v), _) => v.len(),
+            (None, Some(c)) => c,
+            _ => 0,
+        }
+    }
+
+    /// Whether the grid has no values.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The grid's values; `field` names it in errors. Repeated values are refused (they
+    /// would give repeated rows).
     pub fn resolve(&self, field: &str) -> Result<Vec<f64>, SweepError> {
         let bad = |m: String| SweepError::spec(field, m);
         let values = match (self.values.as_ref(), self.start, self.stop, self.count) {
@@ -136,6 +156,12 @@ impl Grid {
                         format!("is 1 but start {start} ≠ stop {stop}"),
                     ));
                 }
+                if count > 1 && start == stop {
+                    return Err(SweepError::spec(
+                        &format!("{field}.count"),
+                        format!("is {count} but start = stop = {start}: every value would be the same (use count 1)"),
+                    ));
+                }
                 (0..count)
                     .map(|i| {
                         if count == 1 {
@@ -156,6 +182,15 @@ impl Grid {
         };
         if let Some(v) = values.iter().find(|v| !v.is_finite()) {
             return Err(bad(format!("values must be finite numbers, got {v}")));
+        }
+        let mut order: Vec<usize> = (0..values.len()).collect();
+        order.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
+        if let Some(w) = order.windows(2).find(|w| same(values[w[0]], values[w[1]])) {
+            let (i, j) = (w[0].min(w[1]), w[0].max(w[1]));
+            return Err(bad(format!(
+                "value {} is repeated (values[{i}] and values[{j}]); grid values must be distinct",
+                values[i]
+            )));
         }
         Ok(values)
     }
@@ -316,10 +351,12 @@ impl Sweep {
     /// Parse and resolve spec text; relative model paths are relative to `base`.
     pub fn from_json(text: &str, base: &Path) -> Result<Sweep, SweepError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let spec: SweepSpec = serde_path_to_error::deserialize(de).map_err(|e| {
+        let spec: SweepSpec = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
             let path = e.path().to_string();
             SweepError::Input(format!("{path}: {}", e.into_inner()))
         })?;
+        de.end()
+            .map_err(|e| SweepError::Input(format!("text after the JSON value: {e}")))?;
         Sweep::resolve(spec, base)
     }
 
@@ -357,8 +394,39 @@ impl Sweep {
                 ))
             }
         };
-        let model = ModelSpec::from_value(model_value)
+        let limits = effective_limits(spec.limits.as_ref());
+        let model = ModelSpec::from_value_with(model_value, &limits)
             .map_err(|e| SweepError::spec("model", e.to_string()))?;
+        // Sizes before anything is allocated.
+        let points = (spec.velocity.len() as u64).saturating_mul(spec.a0_ratio.len() as u64);
+        if points > limits.max_points {
+            return Err(SweepError::spec(
+                "velocity",
+                format!(
+                    "{} values × a0_ratio {} values = {points} grid points, above the limit of {} (max_points): use fewer values, or raise the limit (--max-points N, or \"limits\": {{\"max_points\": N}})",
+                    spec.velocity.len(),
+                    spec.a0_ratio.len(),
+                    limits.max_points
+                ),
+            ));
+        }
+        limits
+            .check_samples(
+                "duration",
+                spec.duration,
+                "integrator.output_interval",
+                spec.integrator.output_interval,
+            )
+            .map_err(SweepError::Input)?;
+        if spec.integrator.method == Integrator::Verner && spec.lyapunov.enabled {
+            limits
+                .check_lyapunov(
+                    "lyapunov",
+                    spec.lyapunov.duration,
+                    spec.lyapunov.renorm_interval,
+                )
+                .map_err(SweepError::Input)?;
+        }
         let velocities = spec.velocity.resolve("velocity")?;
         if let Some(v) = velocities.iter().find(|v| **v < 0.0) {
             return Err(SweepError::spec(
@@ -420,7 +488,7 @@ impl Sweep {
             serde_json::to_string(&spec).map_err(|e| SweepError::Other(e.to_string()))?;
         let model_json = serde_json::to_string(&model_json_value)
             .map_err(|e| SweepError::Other(e.to_string()))?;
-        let fingerprint = format!("{:016x}", fnv1a(spec_json.as_bytes()));
+        let fingerprint = fingerprint(&spec)?;
         Ok(Sweep {
             spec,
             model,
@@ -464,6 +532,29 @@ fn response_options(spec: &SweepSpec, classify: ClassifyOptions) -> ResponseOpti
         separation_ratio: l.separation_ratio,
     });
     options
+}
+
+/// Each limit the larger of the process-wide one and the spec's.
+fn effective_limits(spec: Option<&Limits>) -> Limits {
+    let mut l = freeplay_core::limits::current();
+    if let Some(s) = spec {
+        l.max_samples = l.max_samples.max(s.max_samples);
+        l.max_elements = l.max_elements.max(s.max_elements);
+        l.max_boxes = l.max_boxes.max(s.max_boxes);
+        l.max_points = l.max_points.max(s.max_points);
+        l.max_lyapunov_time = l.max_lyapunov_time.max(s.max_lyapunov_time);
+    }
+    l
+}
+
+/// Hash of what changes the results: the resolved spec without `description` (free text)
+/// and `limits` (they only allow a run).
+fn fingerprint(spec: &SweepSpec) -> Result<String, SweepError> {
+    let mut s = spec.clone();
+    s.description = None;
+    s.limits = None;
+    let json = serde_json::to_string(&s).map_err(|e| SweepError::Other(e.to_string()))?;
+    Ok(format!("{:016x}", fnv1a(json.as_bytes())))
 }
 
 /// Equal to 1e-9 relative (grid values computed by `start + step·i`).

@@ -107,7 +107,7 @@ pub fn inspect(out: &Path, sweep: &Sweep) -> Result<DatasetStatus, SweepError> {
     let tables = tables(sweep);
     let mut found = Vec::new();
     for table in tables {
-        found.push(scan(out, table, sweep, all.len())?);
+        found.push(scan(out, table, sweep, &all)?);
     }
     let mut status = DatasetStatus {
         name: sweep.spec.name.clone(),

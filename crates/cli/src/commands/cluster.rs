@@ -164,7 +164,7 @@ fn report(args: &Args, dir: &Path, s: &DatasetStatus) -> Result<()> {
     }
     if s.temporary_files > 0 {
         text += &format!(
-            "  temporary files: {} (a chunk being written, or left by a killed task; removed on resume)\n",
+            "  temporary files: {} (a chunk being written, or left by a killed task: --resume of its shard removes those whose process no longer runs)\n",
             s.temporary_files
         );
     }

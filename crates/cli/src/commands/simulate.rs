@@ -88,6 +88,52 @@ pub fn run(args: &Args) -> Result<()> {
             .into());
         }
     }
+    let options = ResponseOptions {
+        duration: args.duration,
+        transient: args.transient,
+        integrator: args.integrator.into(),
+        ..ResponseOptions::default()
+    };
+    // Bad input and resource limits before anything is computed or allocated.
+    if args.duration <= options.output_interval {
+        return Err(InputError(format!(
+            "--duration {} s must be longer than the output interval, {} s",
+            args.duration, options.output_interval
+        ))
+        .into());
+    }
+    options
+        .validate()
+        .map_err(|e| InputError(format!("--duration/--transient: {e}")))?;
+    freeplay_core::limits::current()
+        .check_samples(
+            "--duration",
+            args.duration,
+            "output_interval",
+            options.output_interval,
+        )
+        .map_err(InputError)?;
+    if args.integrator == IntegratorArg::Verner {
+        if let Some(l) = &options.lyapunov {
+            freeplay_core::limits::current()
+                .check_lyapunov("lyapunov", l.duration, l.renorm_interval)
+                .map_err(InputError)?;
+        }
+    }
+    if let Some(path) = &args.output {
+        if path.is_dir() {
+            return Err(InputError(format!("--output {} is a directory", path.display())).into());
+        }
+        let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+        if parent.is_some_and(|p| !p.is_dir()) {
+            return Err(InputError(format!(
+                "--output {}: directory {} does not exist",
+                path.display(),
+                parent.unwrap().display()
+            ))
+            .into());
+        }
+    }
     let mut airfoil =
         Airfoil::new(&spec).map_err(|e| InputError(format!("{}: {e}", args.model.display())))?;
     if args.full_order {
@@ -99,12 +145,6 @@ pub fn run(args: &Args) -> Result<()> {
     if args.lyapunov_spectrum && args.integrator != IntegratorArg::Exact {
         return Err(InputError("--lyapunov-spectrum needs --integrator exact".into()).into());
     }
-    let options = ResponseOptions {
-        duration: args.duration,
-        transient: args.transient,
-        integrator: args.integrator.into(),
-        ..ResponseOptions::default()
-    };
     let response = respond(&airfoil, &ss, args.a0_ratio, &options)?;
     let spectrum = if args.lyapunov_spectrum {
         let x0 = ss.initial_state(&airfoil, args.a0_ratio * response.reference)?;
@@ -154,8 +194,9 @@ pub fn run(args: &Args) -> Result<()> {
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect();
+        // Bad paths were refused above: what fails here (a full disk) is a runtime failure.
         freeplay_sweep::output::write_run(path, &rows, &metadata)
-            .map_err(|e| InputError(format!("--output: {e}")))?;
+            .map_err(|e| anyhow::anyhow!("--output: {e}"))?;
     }
     if args.json {
         let out = json!({

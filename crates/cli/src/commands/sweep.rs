@@ -1,9 +1,10 @@
 //! `freeplay sweep SPEC.json [--out DIR] [--threads N] [--resume] [--shard K/N] [--quiet]`,
 //! and for clusters `--emit-sbatch`, `--finalize` and `--status DIR` (see [`super::cluster`]).
 //!
-//! Exit codes: 0 every point classified; 100 + n when n ≥ 1 points of this shard failed
-//! (255 for 155 or more); 3 `--finalize` found chunks missing; 2 bad spec or arguments
-//! (nothing written); 1 other failures.
+//! Exit codes: 0 every point classified; 10 + n when n ≥ 1 points of this shard failed
+//! (69 for 59 or more); 3 `--finalize` found chunks missing; 4 another process computes
+//! the same shard of the directory; 2 bad spec or arguments (nothing written); 1 other
+//! failures; 70 internal error (see `main`).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -70,21 +71,31 @@ pub struct Args {
     /// --status/--finalize: print the status as one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Keep a --threads above the number of cores (by default it is capped, with a
+    /// warning).
+    #[arg(long)]
+    pub oversubscribe: bool,
+    /// --dry-run: skip the estimate of the run time (it computes a few calibration
+    /// points).
+    #[arg(long)]
+    pub no_estimate: bool,
     /// Seconds between progress lines when stderr is not a terminal.
     #[arg(long, default_value_t = 10.0, hide = true)]
     pub log_interval: f64,
 }
 
-/// Exit code for `failed` failed points (0 when none).
+/// Exit code for `failed` failed points (0 when none): 10 + n, at most 69, a range no
+/// panic (101, caught anyway as 70) nor signal (128 + s) can produce.
 pub fn exit_code(failed: u64) -> i32 {
+    use crate::exit::{FAILED_BASE, FAILED_MAX};
     if failed == 0 {
         0
     } else {
-        100 + failed.min(155) as i32
+        i32::from(FAILED_BASE) + failed.min(u64::from(FAILED_MAX)) as i32
     }
 }
 
-/// Run the sweep (or `--status`, `--finalize`, `--emit-sbatch`); exits with 100 + n when
+/// Run the sweep (or `--status`, `--finalize`, `--emit-sbatch`); exits with 10 + n when
 /// n points failed.
 pub fn run(args: &Args) -> Result<()> {
     if let Some(dir) = &args.status {
@@ -103,11 +114,19 @@ pub fn run(args: &Args) -> Result<()> {
     if args.emit_sbatch {
         return super::cluster::emit_sbatch(args, &sweep);
     }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = match args.threads {
         Some(0) => return Err(InputError("--threads must be ≥ 1".into()).into()),
+        Some(n) if n > cores && !args.oversubscribe => {
+            if !args.quiet {
+                eprintln!(
+                    "warning: --threads {n} is more than the {cores} cores here; using {cores} (--oversubscribe keeps {n})"
+                );
+            }
+            cores
+        }
         Some(n) => n,
-        None => slurm_cpus()?
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        None => slurm_cpus()?.unwrap_or(cores),
     };
     let shard = match &args.shard {
         Some(s) => s.parse::<Shard>().map_err(InputError)?,
@@ -141,16 +160,32 @@ pub fn run(args: &Args) -> Result<()> {
             chunks.len(),
             options.out.display()
         );
+        if !args.no_estimate {
+            let (per_point, setup, n) = calibrate(&sweep)?;
+            let mine_points: usize = chunks
+                .iter()
+                .filter(|c| shard.owns(c.index))
+                .map(|c| c.points())
+                .sum();
+            let total = setup + per_point * mine_points as f64 / threads as f64;
+            println!(
+                "estimate: about {} for shard {shard} on {threads} thread{} ({per_point:.3} s per point from {n} calibration point{}, {setup:.2} s set-up; LCO and chaotic points cost more than damped ones)",
+                duration_text(total),
+                if threads == 1 { "" } else { "s" },
+                if n == 1 { "" } else { "s" },
+            );
+        }
         return Ok(());
     }
     quiet_worker_panics();
     let progress = Progress::new(args, &sweep.spec.name);
-    let summary = freeplay_sweep::run(&sweep, &options, &progress).map_err(|e| {
-        if e.is_input() {
-            anyhow::Error::from(InputError(e.to_string()))
-        } else {
-            anyhow::Error::from(e)
-        }
+    let summary = freeplay_sweep::run(&sweep, &options, &progress).map_err(|e| match e {
+        e if e.is_input() => anyhow::Error::from(InputError(e.to_string())),
+        freeplay_sweep::SweepError::Busy(m) => anyhow::Error::from(ExitWith {
+            code: crate::exit::BUSY,
+            message: Some(m),
+        }),
+        e => anyhow::Error::from(e),
     })?;
     progress.finish(&summary, threads);
     let code = exit_code(summary.failed());
@@ -168,6 +203,31 @@ pub fn run(args: &Args) -> Result<()> {
         .into());
     }
     Ok(())
+}
+
+/// Time a few points of the grid (first, middle and last velocity at the middle α₀/s):
+/// (mean seconds per point, aerodynamic set-up seconds, points timed).
+fn calibrate(sweep: &Sweep) -> Result<(f64, f64, usize)> {
+    use freeplay_core::response::respond;
+    use freeplay_core::statespace::StateSpace;
+    let nv = sweep.velocities.len();
+    let mut picks = vec![0, nv / 2, nv - 1];
+    picks.dedup();
+    let a0 = sweep.a0_ratios[sweep.a0_ratios.len() / 2];
+    let setup_start = Instant::now();
+    let rfa = sweep
+        .airfoil
+        .fit_rfa(sweep.airfoil.mach_at(sweep.velocities[0]))?;
+    let setup = setup_start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    for &vi in &picks {
+        let u = sweep.velocities[vi];
+        let ss = StateSpace::new(&sweep.airfoil, &rfa, u, sweep.model.gap_rad())?;
+        // A failing point costs its time too; the estimate does not need its result.
+        let _ = respond(&sweep.airfoil, &ss, a0, &sweep.options);
+    }
+    let per_point = start.elapsed().as_secs_f64() / picks.len() as f64;
+    Ok((per_point, setup, picks.len()))
 }
 
 /// `--out`, or `results/<name>/`.

@@ -321,15 +321,29 @@ impl ModelSpec {
     /// Errors name the field by its dotted path: `structure.chord must be > 0, got -1`.
     pub fn from_json(text: &str) -> Result<ModelSpec, ModelError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let spec: ModelSpec = serde_path_to_error::deserialize(de).map_err(parse_error)?;
+        let spec: ModelSpec = serde_path_to_error::deserialize(&mut *de).map_err(parse_error)?;
+        // Strict: nothing but whitespace after the value (two files concatenated, a stray
+        // word) is an error with its line and column.
+        de.end().map_err(|e| ModelError::Parse {
+            path: ".".into(),
+            message: format!("text after the JSON value: {e}"),
+        })?;
         spec.validate()?;
         Ok(spec)
     }
 
     /// Parse from an already parsed JSON value (e.g. a model inlined in a sweep spec).
     pub fn from_value(value: serde_json::Value) -> Result<ModelSpec, ModelError> {
+        ModelSpec::from_value_with(value, &crate::limits::current())
+    }
+
+    /// [`ModelSpec::from_value`] with sizes checked against `limits`.
+    pub fn from_value_with(
+        value: serde_json::Value,
+        limits: &crate::limits::Limits,
+    ) -> Result<ModelSpec, ModelError> {
         let spec: ModelSpec = serde_path_to_error::deserialize(value).map_err(parse_error)?;
-        spec.validate()?;
+        spec.validate_with(limits)?;
         Ok(spec)
     }
 

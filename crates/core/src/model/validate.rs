@@ -191,8 +191,38 @@ impl ReductionSpec {
 }
 
 impl ModelSpec {
-    /// Check every value; the first violation is returned with its field path.
+    /// Check every value against the process-wide [`crate::limits::current`] limits; the
+    /// first violation is returned with its field path.
     pub fn validate(&self) -> Result<(), ModelError> {
+        self.validate_with(&crate::limits::current())
+    }
+
+    /// Check every value, sizes against `limits` (before anything is allocated).
+    pub fn validate_with(&self, limits: &crate::limits::Limits) -> Result<(), ModelError> {
+        if let StructureSpec::Flexible(s) | StructureSpec::Rigid(s) = &self.structure {
+            if let Some(n) = s.elements.filter(|&n| n > limits.max_elements) {
+                return Err(ModelError::invalid(
+                    "structure.elements",
+                    format!(
+                        "is {n}, above the limit of {} elements (max_elements): use at most {}, or raise the limit (--max-elements N, or \"limits\": {{\"max_elements\": N}} in a sweep spec)",
+                        limits.max_elements, limits.max_elements
+                    ),
+                ));
+            }
+        }
+        let boxes = self
+            .aero
+            .chordwise_boxes
+            .saturating_mul(self.aero.spanwise_boxes);
+        if boxes > limits.max_boxes {
+            return Err(ModelError::invalid(
+                "aero.chordwise_boxes",
+                format!(
+                    "× aero.spanwise_boxes = {} × {} = {boxes} boxes, above the limit of {} (max_boxes): use at most {} boxes, or raise the limit (--max-boxes N, or \"limits\": {{\"max_boxes\": N}} in a sweep spec)",
+                    self.aero.chordwise_boxes, self.aero.spanwise_boxes, limits.max_boxes, limits.max_boxes
+                ),
+            ));
+        }
         match &self.structure {
             StructureSpec::Flexible(s) => s.validate(true)?,
             StructureSpec::Rigid(s) => s.validate(false)?,

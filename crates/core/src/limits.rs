@@ -1,0 +1,147 @@
+//! Resource limits, checked before anything is allocated.
+//!
+//! Inputs that are merely large (a 1e9-s duration, 1e9 beam elements, a 1e-12-s output
+//! interval) would otherwise allocate until the allocator aborts the process. Every limit
+//! has a default, an error naming the field and the value that would fit, and a way to
+//! raise it deliberately: the CLI's global options (`--max-samples`, `--max-elements`,
+//! `--max-boxes`, `--max-points`, `--max-lyapunov-time`) set the process-wide values
+//! ([`set`]), and a sweep spec's `"limits"` object overrides them for that sweep.
+
+use std::sync::RwLock;
+
+use serde::{Deserialize, Serialize};
+
+/// Output samples per run (`duration / output_interval`): 5 million samples are 240 MB of
+/// 48-byte samples (500 s at the default 1e-4 s).
+pub const DEFAULT_MAX_SAMPLES: u64 = 5_000_000;
+/// Beam elements of a flexible model (dense matrices of 2·(n + 1) DOFs).
+pub const DEFAULT_MAX_ELEMENTS: usize = 200;
+/// Doublet-lattice boxes, chordwise × spanwise (a dense complex matrix of boxes²).
+pub const DEFAULT_MAX_BOXES: usize = 2_500;
+/// Grid points of one sweep.
+pub const DEFAULT_MAX_POINTS: u64 = 1_000_000;
+/// Measured time of the Verner two-trajectory Lyapunov estimate, s (`lyapunov.duration`).
+pub const DEFAULT_MAX_LYAPUNOV_TIME: f64 = 100.0;
+
+/// The limits in force.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Limits {
+    /// Output samples per run.
+    pub max_samples: u64,
+    /// Beam elements.
+    pub max_elements: usize,
+    /// Doublet-lattice boxes.
+    pub max_boxes: usize,
+    /// Grid points of a sweep.
+    pub max_points: u64,
+    /// Lyapunov measured time (Verner), s.
+    pub max_lyapunov_time: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_samples: DEFAULT_MAX_SAMPLES,
+            max_elements: DEFAULT_MAX_ELEMENTS,
+            max_boxes: DEFAULT_MAX_BOXES,
+            max_points: DEFAULT_MAX_POINTS,
+            max_lyapunov_time: DEFAULT_MAX_LYAPUNOV_TIME,
+        }
+    }
+}
+
+static CURRENT: RwLock<Option<Limits>> = RwLock::new(None);
+
+/// The process-wide limits (the defaults unless [`set`] was called).
+pub fn current() -> Limits {
+    CURRENT
+        .read()
+        .map(|l| l.unwrap_or_default())
+        .unwrap_or_default()
+}
+
+/// Set the process-wide limits (the CLI does this from its global options).
+pub fn set(limits: Limits) {
+    if let Ok(mut l) = CURRENT.write() {
+        *l = Some(limits);
+    }
+}
+
+impl Limits {
+    /// Check that a run of `duration` s sampled every `interval` s fits `max_samples`;
+    /// the error names `duration_field` and the largest duration that fits.
+    pub fn check_samples(
+        &self,
+        duration_field: &str,
+        duration: f64,
+        interval_field: &str,
+        interval: f64,
+    ) -> Result<(), String> {
+        if !(duration.is_finite() && interval.is_finite() && duration > 0.0 && interval > 0.0) {
+            return Ok(()); // range errors are reported by the options' own validation
+        }
+        let samples = duration / interval;
+        if samples > self.max_samples as f64 {
+            return Err(format!(
+                "{duration_field} = {duration} s at {interval_field} = {interval} s is {samples:.3e} samples, above the limit of {} (max_samples): \
+                 use {duration_field} ≤ {} s or {interval_field} ≥ {} s, or raise the limit (--max-samples N, or \"limits\": {{\"max_samples\": N}} in a sweep spec)",
+                self.max_samples,
+                self.max_samples as f64 * interval,
+                duration / self.max_samples as f64
+            ));
+        }
+        Ok(())
+    }
+
+    /// Check a Verner Lyapunov estimate's measured time and renormalisation count.
+    pub fn check_lyapunov(
+        &self,
+        field: &str,
+        duration: f64,
+        renorm_interval: f64,
+    ) -> Result<(), String> {
+        if duration > self.max_lyapunov_time {
+            return Err(format!(
+                "{field}.duration = {duration} s is above the limit of {} s (max_lyapunov_time): use {field}.duration ≤ {} s, or raise the limit (--max-lyapunov-time S, or \"limits\": {{\"max_lyapunov_time\": S}} in a sweep spec)",
+                self.max_lyapunov_time, self.max_lyapunov_time
+            ));
+        }
+        if renorm_interval > 0.0 && duration / renorm_interval > self.max_samples as f64 {
+            return Err(format!(
+                "{field}.renorm_interval = {renorm_interval} s gives {:.3e} renormalisations over {duration} s, above the limit of {} (max_samples): use {field}.renorm_interval ≥ {} s",
+                duration / renorm_interval,
+                self.max_samples,
+                duration / self.max_samples as f64
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn samples_limit_names_the_field_and_what_fits() {
+        let l = Limits::default();
+        assert!(l
+            .check_samples("duration", 2.0, "output_interval", 1e-4)
+            .is_ok());
+        let e = l
+            .check_samples("--duration", 1e9, "output_interval", 1e-4)
+            .unwrap_err();
+        assert!(e.contains("--duration = 1000000000 s"), "{e}");
+        assert!(e.contains("--duration ≤ 500 s"), "{e}");
+        assert!(e.contains("--max-samples"), "{e}");
+    }
+
+    #[test]
+    fn lyapunov_limit() {
+        let l = Limits::default();
+        assert!(l.check_lyapunov("lyapunov", 1.0, 5e-3).is_ok());
+        assert!(l.check_lyapunov("lyapunov", 1e9, 5e-3).is_err());
+        assert!(l.check_lyapunov("lyapunov", 1.0, 1e-12).is_err());
+    }
+}
