@@ -635,3 +635,75 @@ fn shipped_specs_are_valid() {
     }
     assert!(names.iter().filter(|n| n.starts_with("fig")).count() >= 8);
 }
+
+/// Issue 18: 20 SIGKILLs at seeded random times during a 2-thread sweep, each followed by
+/// `--resume`: the rows are those of an uninterrupted run every time (about 20–40 s on 2
+/// cores).
+#[test]
+fn resume_after_twenty_random_kills_gives_the_uninterrupted_rows() {
+    let spec = spec(
+        "resume20",
+        "rigid-ka2400",
+        r#""velocity": {"start": 150, "stop": 220, "count": 6}, "a0_ratio": {"values": [1, 3]},
+           "duration": 0.6, "transient": 0.3, "chunk_size": 1"#,
+    );
+    let fresh = out_dir("resume20-fresh");
+    let t0 = Instant::now();
+    assert_ok(&sweep(&[
+        spec.to_str().unwrap(),
+        "--out",
+        fresh.to_str().unwrap(),
+        "--threads",
+        "2",
+        "--quiet",
+    ]));
+    let full = t0.elapsed().as_secs_f64();
+    // A fixed-seed LCG: kill times spread over (0, 1.1) of an uninterrupted run.
+    let mut seed: u64 = 18;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for round in 0..20 {
+        let killed = out_dir(&format!("resume20-killed-{round}"));
+        let delay = Duration::from_secs_f64(full * 1.1 * next());
+        let mut child = Command::new(binary())
+            .current_dir(root())
+            .args(["sweep", spec.to_str().unwrap(), "--out"])
+            .arg(&killed)
+            .args(["--threads", "2", "--quiet"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(delay);
+        let _ = child.kill(); // SIGKILL (a no-op if it already finished)
+        child.wait().unwrap();
+        let resumed = sweep(&[
+            spec.to_str().unwrap(),
+            "--out",
+            killed.to_str().unwrap(),
+            "--resume",
+            "--threads",
+            "2",
+            "--quiet",
+        ]);
+        assert_ok(&resumed);
+        assert!(killed.join("_SUCCESS").exists(), "round {round}");
+        assert_no_stray_files(&killed, "map");
+        let temps: Vec<_> = std::fs::read_dir(killed.join("map"))
+            .unwrap()
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(
+            temps.is_empty(),
+            "round {round}: {temps:?} left by the killed run"
+        );
+        assert_same_dataset(&killed, &fresh, "map");
+        let _ = std::fs::remove_dir_all(killed);
+    }
+    let _ = std::fs::remove_dir_all(fresh);
+}

@@ -569,6 +569,10 @@ pub fn run(
     // Nothing is written before this point. A complete dataset being resumed is not
     // written at all (read-only storage).
     let _lock = if pending.is_empty() && out.join("_SUCCESS").exists() {
+        // Best effort: on read-only storage the removal fails and nothing else is tried.
+        for table in tables {
+            remove_stale_temps(&out.join(table), &options.shard);
+        }
         None
     } else {
         std::fs::create_dir_all(out)

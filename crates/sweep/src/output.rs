@@ -566,6 +566,35 @@ pub fn write_run(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Defect 6 of issue 18: a write that fails (here the rename onto a directory) leaves
+    /// no temporary file behind.
+    #[test]
+    fn a_failed_write_leaves_no_temp_file() {
+        let dir = std::env::temp_dir().join(format!("freeplay-tmpguard-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let target = dir.join("run.parquet");
+        std::fs::create_dir_all(target.join("occupied")).unwrap();
+        assert!(write_run(&target, &[[0.0; 6]], &[]).is_err());
+        assert!(write_atomic(&target, "x").is_err());
+        let names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, vec!["run.parquet".to_string()]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn stale_temp_names() {
+        assert_eq!(temp_pid(".part-00001.parquet.1234.tmp"), Some(1234));
+        assert!(!is_stale_temp(&format!(
+            ".part-00001.parquet.{}.tmp",
+            std::process::id()
+        )));
+        assert!(!is_stale_temp("part-00001.parquet"));
+    }
     use parquet::record::Field;
 
     fn row(i: usize) -> MapRow {

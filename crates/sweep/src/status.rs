@@ -252,6 +252,17 @@ mod tests {
         Sweep::from_json(&text, Path::new(".")).unwrap()
     }
 
+    /// Run all of `sweep` into `out` on one thread.
+    fn run_whole(sweep: &Sweep, out: &Path) {
+        let options = RunOptions {
+            out: out.to_path_buf(),
+            threads: 1,
+            resume: false,
+            shard: Shard::default(),
+        };
+        run(sweep, &options, &Silent).unwrap();
+    }
+
     fn dir(name: &str) -> std::path::PathBuf {
         let d = std::env::temp_dir().join(format!("freeplay-status-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&d);
@@ -323,6 +334,54 @@ mod tests {
         std::fs::remove_dir_all(&out).unwrap();
     }
 
+    /// Defect 12 of issue 18: a chunk rewritten with fewer rows than its points, under the
+    /// original key–value metadata (counts included), is damaged: `--status` does not count
+    /// it done and `--finalize` writes no `_SUCCESS`.
+    #[test]
+    fn status_counts_rows_in_the_footer_not_the_metadata() {
+        let sweep = sweep();
+        let out = dir("rows");
+        run_whole(&sweep, &out);
+        assert!(finalize(&out, &sweep).unwrap().complete());
+        std::fs::remove_file(out.join("_SUCCESS")).unwrap();
+        let path = part_path(&out, "map", 0);
+        let (kv, rows) = crate::output::read_footer(&path).unwrap();
+        assert_eq!(rows, 2);
+        let metadata: Vec<(String, String)> = kv.into_iter().collect();
+        let row = crate::output::MapRow {
+            velocity: 100.0,
+            a0_ratio: 1.0,
+            branch: None,
+            class: None,
+            period: None,
+            pitch_amplitude_ratio: None,
+            frequency_hz: None,
+            largest_lyapunov: None,
+            status: crate::output::Status::Failed,
+            error: None,
+            steps: None,
+            switches: None,
+            note: None,
+            elapsed_s: 0.0,
+        };
+        crate::output::write_map(&path, &[row], false, &metadata).unwrap();
+        let status = finalize(&out, &sweep).unwrap();
+        assert_eq!(
+            status.damaged_chunks.len(),
+            1,
+            "{:?}",
+            status.damaged_chunks
+        );
+        assert!(
+            status.damaged_chunks[0].1.contains("1 rows"),
+            "{:?}",
+            status.damaged_chunks
+        );
+        assert_eq!(status.done_points, 4);
+        assert!(!status.complete() && !out.join("_SUCCESS").exists());
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+
     /// A bifurcation dataset has two tables: a chunk whose map file is there but whose
     /// bifurcation file is not is missing, and finalize waits for it.
     #[test]
@@ -338,13 +397,7 @@ mod tests {
         );
         let sweep = Sweep::from_json(&text, Path::new(".")).unwrap();
         let out = dir("bifurcation");
-        let options = RunOptions {
-            out: out.clone(),
-            threads: 1,
-            resume: false,
-            shard: Shard::default(),
-        };
-        run(&sweep, &options, &Silent).unwrap();
+        run_whole(&sweep, &out);
         let full = inspect(&out, &sweep).unwrap();
         assert!(full.complete() && full.success, "{full:?}");
         assert_eq!(full.total_chunks, 2);

@@ -125,6 +125,14 @@ fn read_series(path: &Path, time_column: &str, column: &str) -> Result<Series, I
     for (row, (line_no, line)) in lines.enumerate() {
         let row = row + 1;
         let fields = split_fields(line);
+        if fields.len() > header.len() {
+            return Err(InputError(format!(
+                "{}: row {row} (line {line_no}) has {} fields, the header has {}",
+                path.display(),
+                fields.len(),
+                header.len()
+            )));
+        }
         let cell = |i: usize, name: &str| -> Result<f64, InputError> {
             let s = fields.get(i).ok_or_else(|| {
                 InputError(format!(
@@ -207,6 +215,9 @@ fn summary(args: &Args, s: &Series, transient: f64, analysed: usize, c: &Classif
     )
 }
 
+/// Signals with max |y| above this are scaled by a power of two before classifying.
+const SCALE_ABOVE: f64 = 1e100;
+
 /// Read the two columns, drop the transient and classify the rest.
 pub fn run(args: &Args) -> Result<()> {
     let series = read_series(&args.input, &args.time_column, &args.column)?;
@@ -250,12 +261,32 @@ pub fn run(args: &Args) -> Result<()> {
             args.column
         ))
     };
-    let input = ResponseInput::new(&series.t, &series.y).map_err(bad)?;
+    // Amplitudes near the f64 range overflow in the classifier's features (squares,
+    // spectra): classify y / 2^k (exact) and scale the amplitudes back.
+    let max_abs = series.y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale = if max_abs > SCALE_ABOVE {
+        2f64.powi(max_abs.log2().floor() as i32)
+    } else {
+        1.0
+    };
+    let scaled: Vec<f64>;
+    let y = if scale != 1.0 {
+        scaled = series.y.iter().map(|v| v / scale).collect();
+        &scaled
+    } else {
+        &series.y
+    };
+    let input = ResponseInput::new(&series.t, y).map_err(bad)?;
     let opts = ClassifyOptions {
         transient_time: Some(transient),
         ..opts
     };
-    let c = classify(&input, &opts).map_err(bad)?;
+    let mut c = classify(&input, &opts).map_err(bad)?;
+    if scale != 1.0 {
+        c.amplitude *= scale;
+        c.max_abs *= scale;
+        c.mean *= scale;
+    }
     if args.json {
         let mut v = serde_json::to_value(&c)?;
         if let Some(obj) = v.as_object_mut() {

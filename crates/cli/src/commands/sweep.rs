@@ -205,26 +205,27 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-/// Time a few points of the grid (first, middle and last velocity at the middle α₀/s):
-/// (mean seconds per point, aerodynamic set-up seconds, points timed).
+/// Time a few points of the grid (up to 5 on its diagonal, from the first velocity and
+/// α₀/s to the last): (mean seconds per point, aerodynamic set-up seconds, points timed).
 fn calibrate(sweep: &Sweep) -> Result<(f64, f64, usize)> {
     use freeplay_core::response::respond;
     use freeplay_core::statespace::StateSpace;
-    let nv = sweep.velocities.len();
-    let mut picks = vec![0, nv / 2, nv - 1];
+    let (nv, na) = (sweep.velocities.len(), sweep.a0_ratios.len());
+    let mut picks: Vec<(usize, usize)> = (0..5)
+        .map(|i| (i * (nv - 1) / 4, i * (na - 1) / 4))
+        .collect();
     picks.dedup();
-    let a0 = sweep.a0_ratios[sweep.a0_ratios.len() / 2];
     let setup_start = Instant::now();
     let rfa = sweep
         .airfoil
         .fit_rfa(sweep.airfoil.mach_at(sweep.velocities[0]))?;
     let setup = setup_start.elapsed().as_secs_f64();
     let start = Instant::now();
-    for &vi in &picks {
+    for &(vi, ai) in &picks {
         let u = sweep.velocities[vi];
         let ss = StateSpace::new(&sweep.airfoil, &rfa, u, sweep.model.gap_rad())?;
         // A failing point costs its time too; the estimate does not need its result.
-        let _ = respond(&sweep.airfoil, &ss, a0, &sweep.options);
+        let _ = respond(&sweep.airfoil, &ss, sweep.a0_ratios[ai], &sweep.options);
     }
     let per_point = start.elapsed().as_secs_f64() / picks.len() as f64;
     Ok((per_point, setup, picks.len()))
