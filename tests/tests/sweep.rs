@@ -658,7 +658,7 @@ fn resume_after_twenty_random_kills_gives_the_uninterrupted_rows() {
         "--quiet",
     ]));
     let full = t0.elapsed().as_secs_f64();
-    // A fixed-seed LCG: kill times spread over (0, 1.1) of an uninterrupted run.
+    // A fixed-seed LCG: kill times spread over (0, 0.9) of an uninterrupted run.
     let mut seed: u64 = 18;
     let mut next = || {
         seed = seed
@@ -666,9 +666,10 @@ fn resume_after_twenty_random_kills_gives_the_uninterrupted_rows() {
             .wrapping_add(1_442_695_040_888_963_407);
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
+    let mut interrupted = 0;
     for round in 0..20 {
         let killed = out_dir(&format!("resume20-killed-{round}"));
-        let delay = Duration::from_secs_f64(full * 1.1 * next());
+        let delay = Duration::from_secs_f64(full * 0.9 * next());
         let mut child = Command::new(binary())
             .current_dir(root())
             .args(["sweep", spec.to_str().unwrap(), "--out"])
@@ -681,6 +682,9 @@ fn resume_after_twenty_random_kills_gives_the_uninterrupted_rows() {
         std::thread::sleep(delay);
         let _ = child.kill(); // SIGKILL (a no-op if it already finished)
         child.wait().unwrap();
+        if !killed.join("_SUCCESS").exists() {
+            interrupted += 1;
+        }
         let resumed = sweep(&[
             spec.to_str().unwrap(),
             "--out",
@@ -705,5 +709,11 @@ fn resume_after_twenty_random_kills_gives_the_uninterrupted_rows() {
         assert_same_dataset(&killed, &fresh, "map");
         let _ = std::fs::remove_dir_all(killed);
     }
+    // Most kills land mid-run (the others after the run finished, also a valid case).
+    eprintln!("{interrupted} of 20 kills interrupted the sweep");
+    assert!(
+        interrupted >= 5,
+        "only {interrupted} of 20 kills interrupted the sweep"
+    );
     let _ = std::fs::remove_dir_all(fresh);
 }
