@@ -185,7 +185,12 @@ impl Grid {
         }
         let mut order: Vec<usize> = (0..values.len()).collect();
         order.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
-        if let Some(w) = order.windows(2).find(|w| same(values[w[0]], values[w[1]])) {
+        // Equal to 1e-12 relative: the same value written twice (`150, 150.0`).
+        let repeated = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+        if let Some(w) = order
+            .windows(2)
+            .find(|w| repeated(values[w[0]], values[w[1]]))
+        {
             let (i, j) = (w[0].min(w[1]), w[0].max(w[1]));
             return Err(bad(format!(
                 "value {} is repeated (values[{i}] and values[{j}]); grid values must be distinct",
@@ -643,6 +648,27 @@ mod tests {
         );
         let s2 = Sweep::from_json(&inline, &models()).unwrap();
         assert_eq!(s2.fingerprint, s.fingerprint);
+    }
+
+    /// Issue 18: repeated grid values are refused (close distinct ones are not); the
+    /// fingerprint ignores `description` and `limits`; text after the spec is an error.
+    #[test]
+    fn repeated_values_fingerprint_and_trailing_text() {
+        let e = error(&spec("").replace("[1, 2]", "[1, 2, 1.0]"));
+        assert!(
+            e.contains("a0_ratio") && e.contains("value 1 is repeated"),
+            "{e}"
+        );
+        assert!(Sweep::from_json(&spec("").replace("[1, 2]", "[1e-10, 2e-10]"), &models()).is_ok());
+        let base = Sweep::from_json(&spec(""), &models()).unwrap();
+        let other = Sweep::from_json(
+            &spec(", \"description\": \"x\", \"limits\": {\"max_points\": 5000000}"),
+            &models(),
+        )
+        .unwrap();
+        assert_eq!(base.fingerprint, other.fingerprint);
+        let e = error(&format!("{} xyz", spec("")));
+        assert!(e.contains("trailing characters at line"), "{e}");
     }
 
     #[test]

@@ -65,7 +65,11 @@ fn write_atomically(path: &Path, text: &str) -> Result<()> {
     })();
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
-        return Err(InputError(format!("cannot write {}: {e}", path.display())).into());
+        // A bad path is bad input; a failing write (a full disk) is a runtime failure.
+        if path.is_dir() || !dir.is_dir() {
+            return Err(InputError(format!("cannot write {}: {e}", path.display())).into());
+        }
+        anyhow::bail!("cannot write {}: {e}", path.display());
     }
     Ok(())
 }
