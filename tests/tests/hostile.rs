@@ -254,6 +254,12 @@ fn huge_grids_are_refused_before_planning() {
         assert!(stderr(&out).contains("velocity"), "{}", stderr(&out));
         assert!(start.elapsed() < Duration::from_secs(5));
     }
+    // The ranges of `study` and `flutter` have the same limit.
+    let out = run(&["study", R, "--pitch-stiffness", "200:4000:1000000000"]);
+    assert_bad_input(
+        &out,
+        "--pitch-stiffness: COUNT 1000000000 is above the limit",
+    );
     // A plan within the limits prints its size and an estimate.
     let s = spec("plan", SMALL);
     let out = sweep(&[s.to_str().unwrap(), "--dry-run", "--threads", "1"]);

@@ -107,6 +107,12 @@ pub fn parse_range(name: &str, text: &str) -> Result<(f64, f64, usize), InputErr
     if count == 0 {
         return Err(InputError(format!("{name}: COUNT must be >= 1, got 0")));
     }
+    let max = freeplay_core::limits::current().max_points;
+    if count as u64 > max {
+        return Err(InputError(format!(
+            "{name}: COUNT {count} is above the limit of {max} points (max_points): use at most {max}, or raise the limit (--max-points N)"
+        )));
+    }
     Ok((start, stop, count))
 }
 
