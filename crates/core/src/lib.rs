@@ -20,6 +20,7 @@ pub mod continuation;
 pub mod error;
 pub mod flutter;
 pub mod freeplay;
+pub mod limits;
 pub mod model;
 pub mod response;
 pub mod simulate;
