@@ -30,9 +30,9 @@ struct Cli {
     /// Resource limit: doublet-lattice boxes (chordwise × spanwise).
     #[arg(long, global = true, value_name = "N", default_value_t = freeplay_core::limits::DEFAULT_MAX_BOXES)]
     max_boxes: usize,
-    /// Resource limit: grid points of a sweep.
-    #[arg(long, global = true, value_name = "N", default_value_t = freeplay_core::limits::DEFAULT_MAX_POINTS)]
-    max_points: u64,
+    /// Resource limit: grid points of a sweep (and COUNT of `study` / `flutter --speeds`).
+    #[arg(long = "max-grid-points", global = true, value_name = "N", default_value_t = freeplay_core::limits::DEFAULT_MAX_POINTS)]
+    max_grid_points: u64,
     /// Resource limit: measured time of the Verner Lyapunov estimate, s.
     #[arg(long, global = true, value_name = "S", default_value_t = freeplay_core::limits::DEFAULT_MAX_LYAPUNOV_TIME)]
     max_lyapunov_time: f64,
@@ -130,6 +130,23 @@ fn install_panic_hook() {
 fn main() -> ExitCode {
     restore_sigpipe();
     install_panic_hook();
+    match std::panic::catch_unwind(parse_and_run) {
+        Ok(code) => code,
+        Err(_) => {
+            let text = PANIC
+                .with(|p| p.borrow_mut().take())
+                .unwrap_or_else(|| "unknown panic".into());
+            eprintln!(
+                "error: internal error (a bug in freeplay, please report it): panicked: {text}"
+            );
+            ExitCode::from(exit::INTERNAL)
+        }
+    }
+}
+
+/// Parse the command line (inside the panic guard, so that even a panic while parsing is
+/// reported as an internal error), set the limits and run the command.
+fn parse_and_run() -> ExitCode {
     let cli = Cli::parse();
     if !(cli.max_lyapunov_time.is_finite() && cli.max_lyapunov_time > 0.0) {
         eprintln!(
@@ -142,21 +159,10 @@ fn main() -> ExitCode {
         max_samples: cli.max_samples,
         max_elements: cli.max_elements,
         max_boxes: cli.max_boxes,
-        max_points: cli.max_points,
+        max_points: cli.max_grid_points,
         max_lyapunov_time: cli.max_lyapunov_time,
     });
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || run(cli.command))) {
-        Ok(code) => code,
-        Err(_) => {
-            let text = PANIC
-                .with(|p| p.borrow_mut().take())
-                .unwrap_or_else(|| "unknown panic".into());
-            eprintln!(
-                "error: internal error (a bug in freeplay, please report it): panicked: {text}"
-            );
-            ExitCode::from(exit::INTERNAL)
-        }
-    }
+    run(cli.command)
 }
 
 fn run(command: Command) -> ExitCode {

@@ -4,7 +4,7 @@
 //! interval) would otherwise allocate until the allocator aborts the process. Every limit
 //! has a default, an error naming the field and the value that would fit, and a way to
 //! raise it deliberately: the CLI's global options (`--max-samples`, `--max-elements`,
-//! `--max-boxes`, `--max-points`, `--max-lyapunov-time`) set the process-wide values
+//! `--max-boxes`, `--max-grid-points`, `--max-lyapunov-time`) set the process-wide values
 //! ([`set`]), and a sweep spec's `"limits"` object overrides them for that sweep.
 
 use std::sync::RwLock;

@@ -408,7 +408,7 @@ impl Sweep {
             return Err(SweepError::spec(
                 "velocity",
                 format!(
-                    "{} values × a0_ratio {} values = {points} grid points, above the limit of {} (max_points): use fewer values, or raise the limit (--max-points N, or \"limits\": {{\"max_points\": N}})",
+                    "{} values × a0_ratio {} values = {points} grid points, above the limit of {} (max_points): use fewer values, or raise the limit (--max-grid-points N, or \"limits\": {{\"max_points\": N}})",
                     spec.velocity.len(),
                     spec.a0_ratio.len(),
                     limits.max_points

@@ -110,7 +110,7 @@ pub fn parse_range(name: &str, text: &str) -> Result<(f64, f64, usize), InputErr
     let max = freeplay_core::limits::current().max_points;
     if count as u64 > max {
         return Err(InputError(format!(
-            "{name}: COUNT {count} is above the limit of {max} points (max_points): use at most {max}, or raise the limit (--max-points N)"
+            "{name}: COUNT {count} is above the limit of {max} points (max_points): use at most {max}, or raise the limit (--max-grid-points N)"
         )));
     }
     Ok((start, stop, count))
