@@ -519,10 +519,12 @@ mod tests {
     /// The Benettin estimate scatters with its own settings (renormalisation 5 / 2.5 ms,
     /// separation 1e-7 / 5e-8 of the state and the integrator's rtol: 45.0–55.4 1/s from the
     /// end of a 3-s record) and both scatter from window to window (a chaotic orbit's local
-    /// stretching varies: the tangent flow reads 49–60 1/s, Benettin 34–61 1/s). Required: on
-    /// the first window the tangent-flow value lies within the Benettin settings' range
-    /// widened by 15 % (measured 52.6 against 47.3–47.5), and the means over four windows
-    /// agree within 15 % (measured 53.5 and 49.0: 9 %).
+    /// stretching varies, and which stretch of the attractor a window sees changes with the
+    /// round-off of the run: one measurement gave the tangent flow 63.6, 59.0, 53.1, 39.5 and
+    /// Benettin 57.3, 59.6, 53.0, 41.5 1/s). Required: on the first window the tangent-flow
+    /// value lies within the Benettin settings' range widened by 15 % (measured 63.6 against
+    /// 55.3–57.3), and the means over four windows agree within 15 % (measured 53.8 and
+    /// 52.9: 1.7 %).
     #[test]
     fn tangent_flow_exponent_agrees_with_two_trajectories() {
         use crate::simulate::{simulate_with_tangents, SimulationOptions, TangentRequest};
