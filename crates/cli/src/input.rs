@@ -18,7 +18,7 @@ impl fmt::Display for InputError {
 impl std::error::Error for InputError {}
 
 /// Finish with a specific exit code after printing `message` (if any) as `error: ...`:
-/// e.g. `freeplay sweep` with failed points (100 + n) or an incomplete dataset (3).
+/// e.g. `freeplay sweep` with failed points (10 + n) or an incomplete dataset (3).
 #[derive(Debug)]
 pub struct ExitWith {
     /// The process exit code (not 0, 1 or 2, which have their own meaning).
