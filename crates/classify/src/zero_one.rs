@@ -98,7 +98,8 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
 /// (`IFFT |FFT z|²`, zero-padded against wrap-around). O(N log N) instead of the direct
 /// O(N · ncut) sum ([`msd_direct`], the control it is tested against); `e^{ijc}` by
 /// rotation, re-anchored every 64 steps.
-fn msd(phi: &[f64], c: f64, ncut: usize) -> Vec<f64> {
+/// `shift` is subtracted from every `φ_j` first (the mean, for the centred test).
+fn msd(phi: &[f64], shift: f64, c: f64, ncut: usize) -> Vec<f64> {
     use rustfft::{num_complex::Complex, FftPlanner};
     thread_local! {
         static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
@@ -112,7 +113,7 @@ fn msd(phi: &[f64], c: f64, ncut: usize) -> Vec<f64> {
     let mut z = Complex::new(0.0, 0.0);
     // w_j = z_j for j = 0 … n − 1 (z_0 = 0); z_n is never paired (j + l < n).
     for j in 0..n - 1 {
-        z += rotation * phi[j];
+        z += rotation * (phi[j] - shift);
         w[j + 1] = z;
         rotation = if j % 64 == 63 {
             Complex::from_polar(1.0, (j + 2) as f64 * c)
@@ -171,9 +172,16 @@ fn msd_direct(phi: &[f64], c: f64, ncut: usize) -> Vec<f64> {
 
 /// K_c for one frequency `c`: the correlation of n with M_c(n) − n·noise_var −
 /// `osc`(n), where independent noise of variance `noise_var` contributes n·noise_var.
-fn k_c(phi: &[f64], c: f64, ncut: usize, noise_var: f64, osc: impl Fn(usize) -> f64) -> f64 {
+fn k_c(
+    phi: &[f64],
+    shift: f64,
+    c: f64,
+    ncut: usize,
+    noise_var: f64,
+    osc: impl Fn(usize) -> f64,
+) -> f64 {
     let lags: Vec<f64> = (1..=ncut).map(|l| l as f64).collect();
-    let d: Vec<f64> = msd(phi, c, ncut)
+    let d: Vec<f64> = msd(phi, shift, c, ncut)
         .into_iter()
         .enumerate()
         .map(|(i, m)| m - (i + 1) as f64 * noise_var - osc(i + 1))
@@ -182,12 +190,13 @@ fn k_c(phi: &[f64], c: f64, ncut: usize, noise_var: f64, osc: impl Fn(usize) -> 
 }
 
 /// Validate, keep the last `max_points` entries and return the median and IQR of
-/// `kc(phi, c, ncut)` over the random frequencies.
+/// `kc(phi, mean, c, ncut)` over the random frequencies (`mean` of the kept entries, computed
+/// once).
 fn median_k(
     phi: &[f64],
     noise_var: f64,
     opts: &ZeroOneOptions,
-    kc: impl Fn(&[f64], f64, usize) -> f64,
+    kc: impl Fn(&[f64], f64, f64, usize) -> f64,
 ) -> Result<ZeroOneResult, ClassifyError> {
     require(
         noise_var >= 0.0 && noise_var.is_finite(),
@@ -205,11 +214,12 @@ fn median_k(
     }
     let phi = &phi[phi.len().saturating_sub(opts.max_points)..];
     let ncut = ((phi.len() as f64 * opts.lag_fraction) as usize).max(2);
+    let mean = phi.iter().sum::<f64>() / phi.len() as f64;
     let mut rng = SplitMix64::new(opts.seed);
     let lo = std::f64::consts::PI / 5.0;
     let hi = 4.0 * std::f64::consts::PI / 5.0;
     let mut ks: Vec<f64> = (0..opts.n_c)
-        .map(|_| kc(phi, lo + (hi - lo) * rng.uniform(), ncut))
+        .map(|_| kc(phi, mean, lo + (hi - lo) * rng.uniform(), ncut))
         .collect();
     ks.sort_by(f64::total_cmp);
     let q = |f: f64| ks[((ks.len() - 1) as f64 * f).round() as usize];
@@ -234,10 +244,8 @@ pub fn zero_one_test_noisy(
     noise_var: f64,
     opts: &ZeroOneOptions,
 ) -> Result<ZeroOneResult, ClassifyError> {
-    median_k(phi, noise_var, opts, |phi, c, ncut| {
-        let mean = phi.iter().sum::<f64>() / phi.len() as f64;
-        let centred: Vec<f64> = phi.iter().map(|v| v - mean).collect();
-        k_c(&centred, c, ncut, noise_var, |_| 0.0)
+    median_k(phi, noise_var, opts, |phi, mean, c, ncut| {
+        k_c(phi, mean, c, ncut, noise_var, |_| 0.0)
     })
 }
 
@@ -253,11 +261,10 @@ pub fn zero_one_test_modified(
     noise_var: f64,
     opts: &ZeroOneOptions,
 ) -> Result<ZeroOneResult, ClassifyError> {
-    median_k(phi, noise_var, opts, |phi, c, ncut| {
+    median_k(phi, noise_var, opts, |phi, mean, c, ncut| {
         // D_c(n) = M_c(n) − (Eφ)² (1 − cos nc)/(1 − cos c): the oscillatory term of M_c
         // removed exactly rather than by centring φ.
-        let mean = phi.iter().sum::<f64>() / phi.len() as f64;
-        k_c(phi, c, ncut, noise_var, |l| {
+        k_c(phi, 0.0, c, ncut, noise_var, |l| {
             mean * mean * (1.0 - (l as f64 * c).cos()) / (1.0 - c.cos())
         })
     })
@@ -342,7 +349,7 @@ mod tests {
             for phi in [rotation, logistic(4.0, n)] {
                 for c in [0.7, 1.3, 2.2] {
                     let ncut = n / 10;
-                    let fast = msd(&phi, c, ncut);
+                    let fast = msd(&phi, 0.0, c, ncut);
                     let direct = msd_direct(&phi, c, ncut);
                     let top = direct.iter().copied().fold(0.0, f64::max);
                     for (a, b) in fast.iter().zip(&direct) {
