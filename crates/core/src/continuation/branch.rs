@@ -207,14 +207,19 @@ fn extended(
     Ok((r, full))
 }
 
-/// The unit tangent `t` with `J t = 0`, oriented along `previous`.
-fn tangent(j: &DMatrix<f64>, previous: &DVector<f64>) -> Option<DVector<f64>> {
+/// `[J; rowᵀ]`: the `m × (m + 1)` Jacobian bordered by one row.
+fn bordered(j: &DMatrix<f64>, row: &DVector<f64>) -> DMatrix<f64> {
     let m = j.nrows();
     let mut a = DMatrix::zeros(m + 1, m + 1);
     a.view_mut((0, 0), (m, m + 1)).copy_from(j);
-    for c in 0..=m {
-        a[(m, c)] = previous[c];
-    }
+    a.row_mut(m).copy_from(&row.transpose());
+    a
+}
+
+/// The unit tangent `t` with `J t = 0`, oriented along `previous`.
+fn tangent(j: &DMatrix<f64>, previous: &DVector<f64>) -> Option<DVector<f64>> {
+    let m = j.nrows();
+    let a = bordered(j, previous);
     let mut rhs = DVector::zeros(m + 1);
     rhs[m] = 1.0;
     let t = a.lu().solve(&rhs)?;
@@ -469,20 +474,11 @@ fn corrector(
             break;
         }
         let (r, j) = extended(airfoil, rfa, sc, template, &w)?;
-        let mut a = DMatrix::zeros(m + 1, m + 1);
-        a.view_mut((0, 0), (m, m + 1)).copy_from(&j);
-        for c in 0..=m {
-            a[(m, c)] = t[c];
-        }
+        // Rows of F are in state units: divide by the state scale to match the tangent row.
+        let a = bordered(&(j / sc.state), t);
         let mut rhs = DVector::zeros(m + 1);
         rhs.rows_mut(0, m).copy_from(&(-&r / sc.state));
         rhs[m] = -t.dot(&(&w - predicted));
-        // Rows of F are in state units: divide by the state scale to match the tangent row.
-        for row in 0..m {
-            for c in 0..=m {
-                a[(row, c)] /= sc.state;
-            }
-        }
         let Some(step) = a.lu().solve(&rhs) else {
             break;
         };

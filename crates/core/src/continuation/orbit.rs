@@ -121,20 +121,12 @@ pub(crate) fn segment_flow(
     tau: f64,
 ) -> (DMatrix<f64>, DVector<f64>) {
     let (a, b) = ss.region(region);
-    let n = a.nrows();
-    let mut m = DMatrix::zeros(n + 1, n + 1);
-    m.view_mut((0, 0), (n, n)).copy_from(&(a * tau));
-    m.view_mut((0, n), (n, 1)).copy_from(&(b * tau));
-    let e = m.exp();
-    (
-        e.view((0, 0), (n, n)).into_owned(),
-        e.view((0, n), (n, 1)).column(0).into_owned(),
-    )
+    freeplay_ode::affine::augmented_exponential(&a, &b, tau)
 }
 
 /// The band edge between two neighbouring regions: `+s` next to the upper region, `−s`
 /// next to the lower one.
-fn edge(a: Region, b: Region, gap: f64) -> f64 {
+pub(crate) fn edge(a: Region, b: Region, gap: f64) -> f64 {
     if a == Region::Upper || b == Region::Upper {
         gap
     } else {

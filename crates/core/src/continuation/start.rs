@@ -1,6 +1,6 @@
 //! A starting orbit from a time-domain response that settled on a periodic orbit.
 
-use super::orbit::{correct, segment_flow, system_at, Orbit, Segment};
+use super::orbit::{correct, edge, segment_flow, system_at, Orbit, Segment};
 use super::ContinuationError;
 use crate::aero::RationalApproximation;
 use crate::response::{respond, ResponseOptions};
@@ -90,11 +90,7 @@ fn from_maximum(
         }
         let next = region_of(w[1].alpha, gap);
         if next != region {
-            let level = if region == Region::Upper || next == Region::Upper {
-                gap
-            } else {
-                -gap
-            };
+            let level = edge(region, next, gap);
             let (a0, a1) = (w[0].alpha - level, w[1].alpha - level);
             let t = w[0].t + (w[1].t - w[0].t) * a0 / (a0 - a1);
             segments.push(Segment {

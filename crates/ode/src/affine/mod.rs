@@ -61,4 +61,4 @@ mod tests;
 pub use flow::{ExactFlow, CELLS_PER_INTERVAL, MAX_CELLS, TAYLOR_DEGREE};
 pub use propagate::{propagate, ExactObserver, ExactOptions, ExactOutcome};
 pub use tangent::TangentSet;
-pub use transition::Transition;
+pub use transition::{augmented_exponential, Transition};

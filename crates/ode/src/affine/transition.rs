@@ -1,6 +1,6 @@
 //! The exact transition of an affine system over a fixed time.
 
-use nalgebra::{DMatrix, SMatrix, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 /// `x(τ) = Φ x(0) + Γ` for `ẋ = A x + b` over a fixed `τ`:
 /// `exp(τ [[A, b], [0, 0]]) = [[Φ, Γ], [0, 1]]` (Higham's scaling and squaring with a
@@ -16,14 +16,15 @@ pub struct Transition<const N: usize> {
 impl<const N: usize> Transition<N> {
     /// The transition of `ẋ = a x + b` over `tau` (s).
     pub fn new(a: &SMatrix<f64, N, N>, b: &SVector<f64, N>, tau: f64) -> Transition<N> {
-        let mut m = DMatrix::<f64>::zeros(N + 1, N + 1);
-        m.view_mut((0, 0), (N, N)).copy_from(&(a * tau));
-        m.view_mut((0, N), (N, 1)).copy_from(&(b * tau));
-        let e = m.exp();
+        let (phi_d, gamma_d) = augmented_exponential(
+            &DMatrix::from_column_slice(N, N, a.as_slice()),
+            &DVector::from_column_slice(b.as_slice()),
+            tau,
+        );
         let mut phi = Box::new(SMatrix::<f64, N, N>::zeros());
-        phi.copy_from(&e.view((0, 0), (N, N)));
+        phi.copy_from(&phi_d);
         let mut gamma = SVector::<f64, N>::zeros();
-        gamma.copy_from(&e.view((0, N), (N, 1)));
+        gamma.copy_from(&gamma_d);
         Transition { phi, gamma }
     }
 
@@ -38,6 +39,25 @@ impl<const N: usize> Transition<N> {
     pub fn apply_linear(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
         self.phi.as_ref() * v
     }
+}
+
+/// `(Φ, Γ)` of `ẋ = a x + b` over `tau` for any size: `exp(τ [[A, b], [0, 0]]) =
+/// [[Φ, Γ], [0, 1]]` (the computation behind [`Transition::new`], for callers whose size
+/// is known only at run time).
+pub fn augmented_exponential(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    tau: f64,
+) -> (DMatrix<f64>, DVector<f64>) {
+    let n = a.nrows();
+    let mut m = DMatrix::<f64>::zeros(n + 1, n + 1);
+    m.view_mut((0, 0), (n, n)).copy_from(&(a * tau));
+    m.view_mut((0, n), (n, 1)).copy_from(&(b * tau));
+    let e = m.exp();
+    (
+        e.view((0, 0), (n, n)).into_owned(),
+        e.view((0, n), (n, 1)).column(0).into_owned(),
+    )
 }
 
 /// `x(τ)` of `ẋ = a x + b` from `x` by its Taylor series of degree `degree`
