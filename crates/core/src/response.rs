@@ -82,6 +82,24 @@ impl Default for ResponseOptions {
 }
 
 impl ResponseOptions {
+    /// The simulation these options ask for on `ss` from a start at pitch `alpha0` (rad):
+    /// duration, output interval, tolerance, integrator, and the divergence bound
+    /// `divergence_ratio · max(reference angle, alpha0)`.
+    pub fn simulation_options(
+        &self,
+        ss: &StateSpace,
+        alpha0: f64,
+    ) -> Result<SimulationOptions, SimulationError> {
+        let mut o = SimulationOptions::new(
+            self.duration,
+            self.divergence_ratio * reference_angle(ss).max(alpha0),
+        )?;
+        o.rtol = self.rtol;
+        o.output_interval = self.output_interval;
+        o.integrator = self.integrator;
+        Ok(o)
+    }
+
     /// Check the options (field names as in sweep specs).
     pub fn validate(&self) -> Result<(), ModelError> {
         let check = |field: &str, v: f64, ok: bool, rule: &str| {
@@ -193,13 +211,7 @@ pub fn respond_from(
         problem: e.to_string(),
     })?;
     let reference = reference_angle(ss);
-    let mut sim_options = SimulationOptions::new(
-        options.duration,
-        options.divergence_ratio * reference.max(alpha0),
-    )?;
-    sim_options.rtol = options.rtol;
-    sim_options.output_interval = options.output_interval;
-    sim_options.integrator = options.integrator;
+    let sim_options = options.simulation_options(ss, alpha0)?;
     let simulation = simulate(ss, x0, &sim_options)?;
     let after: Vec<_> = simulation
         .samples

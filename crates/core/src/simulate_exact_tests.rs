@@ -26,6 +26,15 @@ fn run_with(
     (sim, start.elapsed().as_secs_f64())
 }
 
+/// max |α_a − α_b| over the common samples of two runs.
+fn max_alpha_difference(a: &Simulation, b: &Simulation) -> f64 {
+    a.samples
+        .iter()
+        .zip(&b.samples)
+        .map(|(p, q)| (p.alpha - q.alpha).abs())
+        .fold(0.0, f64::max)
+}
+
 /// Exact vs Verner (rtol 1e-10) on the seed cases: rigid and flexible, K_α = 800 and 2400,
 /// α₀/s = 1, 3, 10, at speeds that give damped, limit-cycle, period-2, chaotic and divergent
 /// responses. Over the first 0.3 s (≈ 45 cycles, before the chaotic cases' sensitivity
@@ -56,13 +65,7 @@ fn exact_flow_matches_verner_on_the_seed_cases() {
                     .iter()
                     .map(|p| p.alpha.abs())
                     .fold(0.0, f64::max);
-                let worst = exact
-                    .samples
-                    .iter()
-                    .zip(&verner.samples)
-                    .map(|(a, b)| (a.alpha - b.alpha).abs())
-                    .fold(0.0, f64::max)
-                    / amplitude;
+                let worst = max_alpha_difference(&exact, &verner) / amplitude;
                 eprintln!(
                     "{kind} K_α {ka} U {u} α₀/s {ratio}: max|Δα|/amp {worst:.2e}, switches {} / {}, \
                      stop {:?}/{:?}, samples {}/{}, time exact {:.2} ms Verner {:.2} ms",
@@ -96,13 +99,7 @@ fn exact_flow_matches_verner_on_the_seed_cases() {
                     options.rtol = 1e-12;
                     options.atol_ratio = 1e-14;
                     let tight = simulate(&ss, &x0, &options).unwrap();
-                    let verner_error = tight
-                        .samples
-                        .iter()
-                        .zip(&verner.samples)
-                        .map(|(a, b)| (a.alpha - b.alpha).abs())
-                        .fold(0.0, f64::max)
-                        / amplitude;
+                    let verner_error = max_alpha_difference(&tight, &verner) / amplitude;
                     eprintln!(
                         "    amplified: Verner rtol 1e-10 vs 1e-12 differ by {verner_error:.2e}"
                     );

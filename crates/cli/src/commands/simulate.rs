@@ -147,12 +147,9 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let response = respond(&airfoil, &ss, args.a0_ratio, &options)?;
     let spectrum = if args.lyapunov_spectrum {
-        let x0 = ss.initial_state(&airfoil, args.a0_ratio * response.reference)?;
-        let mut sim_options = freeplay_core::simulate::SimulationOptions::new(
-            args.duration,
-            options.divergence_ratio * response.reference.max(args.a0_ratio * response.reference),
-        )?;
-        sim_options.output_interval = options.output_interval;
+        let alpha0 = args.a0_ratio * response.reference;
+        let x0 = ss.initial_state(&airfoil, alpha0)?;
+        let sim_options = options.simulation_options(&ss, alpha0)?;
         let (_, l) = simulate_with_tangents(
             &ss,
             &x0,
