@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{run, run_json};
+use common::{binary, root, run, run_json};
 
 /// The rigid K_α = 2400 section at 180 m/s, α₀/s = 1: the response settles on the offset
 /// static equilibrium just outside the gap, α*/s = K_α/(K_α − q c² c_m,α) = 1.1759 with the
@@ -178,4 +178,43 @@ fn simulate_output_parquet() {
     }
     let expected = v["pitch_amplitude_ratio"].as_f64().unwrap();
     assert!((max_alpha / gap - expected).abs() < 1e-12 * expected);
+}
+
+/// `--output run.parquet`, a bare file name, is written in the working directory and the
+/// command succeeds (the directory fsync after the rename is of `.`, not of an empty path).
+#[test]
+fn output_to_a_bare_file_name_in_the_working_directory() {
+    let dir = std::env::temp_dir().join(format!("freeplay-e2e-bare-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = root().join("sweeps/models/rigid-ka2400.json");
+    let out = std::process::Command::new(binary())
+        .current_dir(&dir)
+        .args([
+            "simulate",
+            model.to_str().unwrap(),
+            "--velocity",
+            "150",
+            "--a0-ratio",
+            "1",
+            "--duration",
+            "0.2",
+            "--transient",
+            "0.1",
+            "--output",
+            "run.parquet",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(names, ["run.parquet"]);
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -56,6 +56,34 @@ pub enum ResponseClass {
     Divergent,
 }
 
+impl ResponseClass {
+    /// Every class, in the order of the paper's maps.
+    pub const ALL: [ResponseClass; 5] = [
+        ResponseClass::Damped,
+        ResponseClass::Lco,
+        ResponseClass::Periodic,
+        ResponseClass::Chaotic,
+        ResponseClass::Divergent,
+    ];
+
+    /// The lowercase name (`"damped"`, `"lco"`, …): the serialised form, the dataset's
+    /// `class` column and the figures' legend keys.
+    pub fn name(self) -> &'static str {
+        match self {
+            ResponseClass::Damped => "damped",
+            ResponseClass::Lco => "lco",
+            ResponseClass::Periodic => "periodic",
+            ResponseClass::Chaotic => "chaotic",
+            ResponseClass::Divergent => "divergent",
+        }
+    }
+
+    /// The class of a [`ResponseClass::name`].
+    pub fn from_name(name: &str) -> Option<ResponseClass> {
+        ResponseClass::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
 /// Thresholds of the classifier. Fractions are relative to the quantity named.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ClassifyOptions {

@@ -699,3 +699,15 @@ fn asymmetric_period_one_is_an_lco_without_system_symmetry() {
         asymmetric.asymmetry
     );
 }
+
+/// A class's name is its serialised form, and the name gives the class back: the dataset's
+/// `class` column, the JSON output and the figures share one spelling.
+#[test]
+fn class_names_are_the_serialised_names() {
+    for class in ResponseClass::ALL {
+        let json = serde_json::to_string(&class).unwrap();
+        assert_eq!(json, format!("\"{}\"", class.name()));
+        assert_eq!(ResponseClass::from_name(class.name()), Some(class));
+    }
+    assert_eq!(ResponseClass::from_name("Lco"), None);
+}

@@ -1,58 +1,29 @@
-//! What the figures show, and readers of the Parquet files that hold it.
+//! What the figures show, read through the dataset module of `freeplay-sweep` (its row
+//! types, keys and reader: this crate opens no Parquet file itself):
 //!
-//! - sweep datasets `DIR/map/part-*.parquet` and `DIR/bifurcation/part-*.parquet`
-//!   (schema in `crates/sweep/src/output.rs`), with their key–value metadata;
-//! - runs `RUN.parquet` of `freeplay simulate --output` (columns `t`, `alpha`,
-//!   `alpha_dot`, `h`, `h_dot`, SI units and radians; metadata `velocity`, `a0_ratio`,
-//!   `gap_rad`, `transient`, optionally prefixed by `freeplay.`).
-//!
-//! - continuation datasets `DIR/branches/part-*.parquet` of `freeplay continue --output`
-//!   (schema in `crates/sweep/src/branches.rs`), drawn over bifurcation diagrams and beside
-//!   the describing-function LCO curve.
+//! - sweep datasets `DIR/map/` and `DIR/bifurcation/` ([`MapRow`], [`BifurcationRow`]),
+//!   with their key–value metadata;
+//! - runs `RUN.parquet` of `freeplay simulate --output` (`RunSample`s and the run keys);
+//! - continuation datasets `DIR/branches/` of `freeplay continue --output`, drawn over
+//!   bifurcation diagrams and beside the describing-function LCO curve.
 //!
 //! The frequency-domain data ([`VgData`], [`LcoData`]) are filled by the caller from the
 //! core flutter API.
 
 use std::collections::BTreeMap;
-use std::fs::File;
 use std::path::{Path, PathBuf};
 
-use parquet::file::reader::{FileReader, SerializedFileReader};
-use parquet::record::Field;
+use freeplay_core::model::FreeplaySpec;
+use freeplay_sweep::dataset::{self, keys, Table};
+pub use freeplay_sweep::{BifurcationRow, MapRow};
 
 use crate::PlotError;
-
-/// Metadata key of the resolved sweep spec (JSON).
-pub const SPEC_KEY: &str = "freeplay.spec";
-/// Metadata key of the model (JSON).
-pub const MODEL_KEY: &str = "freeplay.model";
-/// Optional metadata key of the linear flutter speed (m/s), if a writer records it.
-pub const FLUTTER_KEY: &str = "freeplay.flutter_speed";
-
-/// One grid point of a stability map.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MapPoint {
-    /// Airspeed, m/s.
-    pub velocity: f64,
-    /// α₀/s.
-    pub a0_ratio: f64,
-    /// The model-field axes' values, in [`MapData::axes`]' order.
-    pub parameters: Vec<f64>,
-    /// `damped`, `lco`, `periodic`, `chaotic`, `divergent`, or `None` when failed.
-    pub class: Option<String>,
-    /// Period n of a periodic orbit.
-    pub period: Option<i32>,
-    /// max |α|/s after the transient.
-    pub pitch_amplitude_ratio: Option<f64>,
-    /// Dominant frequency, Hz.
-    pub frequency_hz: Option<f64>,
-}
 
 /// A stability map dataset.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct MapData {
     /// Every grid point.
-    pub points: Vec<MapPoint>,
+    pub points: Vec<MapRow>,
     /// The model-field axes (column names) besides velocity and α₀/s.
     pub axes: Vec<String>,
     /// The key–value metadata of the first chunk.
@@ -63,24 +34,11 @@ pub struct MapData {
     pub title: String,
 }
 
-/// One α at α̇ = 0 of a bifurcation dataset.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BifurcationPoint {
-    /// Airspeed, m/s.
-    pub velocity: f64,
-    /// α₀/s of the branch.
-    pub a0_ratio: f64,
-    /// `none`, `up` or `down`.
-    pub branch: String,
-    /// α/s at α̇ = 0.
-    pub alpha_ratio: f64,
-}
-
 /// A bifurcation dataset.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct BifurcationData {
     /// Every α/s at α̇ = 0.
-    pub points: Vec<BifurcationPoint>,
+    pub points: Vec<BifurcationRow>,
     /// The key–value metadata of the first chunk.
     pub metadata: BTreeMap<String, String>,
     /// The linear flutter speed, m/s, when known.
@@ -220,72 +178,10 @@ pub struct ContinuedBranch {
     pub marks: Vec<BranchMark>,
 }
 
-/// The rows of one Parquet file as (column name, value) lists, and its metadata.
-type Table = (BTreeMap<String, String>, Vec<Vec<(String, Field)>>);
-
-fn parquet_error(path: &Path) -> impl Fn(parquet::errors::ParquetError) -> PlotError + '_ {
-    move |e| PlotError::Data(format!("{}: {e}", path.display()))
-}
-
-fn read_table(path: &Path) -> Result<Table, PlotError> {
-    let file = File::open(path).map_err(|e| PlotError::Io(format!("{}: {e}", path.display())))?;
-    let reader = SerializedFileReader::new(file).map_err(parquet_error(path))?;
-    let kv = reader
-        .metadata()
-        .file_metadata()
-        .key_value_metadata()
-        .map(|kv| {
-            kv.iter()
-                .filter_map(|k| Some((k.key.clone(), k.value.clone()?)))
-                .collect()
-        })
-        .unwrap_or_default();
-    let mut rows = Vec::new();
-    for row in reader.get_row_iter(None).map_err(parquet_error(path))? {
-        let row = row.map_err(parquet_error(path))?;
-        rows.push(
-            row.get_column_iter()
-                .map(|(k, v)| (k.clone(), v.clone()))
-                .collect(),
-        );
-    }
-    Ok((kv, rows))
-}
-
-fn field<'a>(row: &'a [(String, Field)], name: &str) -> Option<&'a Field> {
-    row.iter().find(|(k, _)| k == name).map(|(_, v)| v)
-}
-
-fn f64_of(row: &[(String, Field)], name: &str) -> Option<f64> {
-    match field(row, name)? {
-        Field::Double(v) => Some(*v),
-        Field::Float(v) => Some(f64::from(*v)),
-        Field::Int(v) => Some(f64::from(*v)),
-        Field::Long(v) => Some(*v as f64),
-        _ => None,
-    }
-}
-
-fn str_of(row: &[(String, Field)], name: &str) -> Option<String> {
-    match field(row, name)? {
-        Field::Str(s) => Some(s.clone()),
-        _ => None,
-    }
-}
-
-fn required(row: &[(String, Field)], name: &str, path: &Path) -> Result<f64, PlotError> {
-    f64_of(row, name).ok_or_else(|| {
-        PlotError::Data(format!(
-            "{}: column `{name}` missing or not a number",
-            path.display()
-        ))
-    })
-}
-
 /// The `part-*.parquet` files of `DIR/table/`, in order (temporary names skipped): the
 /// dataset module's listing.
 pub fn part_files(dir: &Path, table: &str) -> Result<Vec<PathBuf>, PlotError> {
-    freeplay_sweep::read::part_files(dir, table).map_err(dataset_error)
+    dataset::part_files(dir, table).map_err(dataset_error)
 }
 
 /// A dataset problem as the plot's: unreadable files are I/O, the rest is data.
@@ -299,25 +195,25 @@ fn dataset_error(e: freeplay_sweep::SweepError) -> PlotError {
 /// The sweep's name from its resolved spec, for titles.
 fn spec_title(metadata: &BTreeMap<String, String>, fallback: &str) -> String {
     metadata
-        .get(SPEC_KEY)
+        .get(keys::SPEC)
         .and_then(|s| serde_json::from_str::<serde_json::Value>(s).ok())
         .and_then(|v| v.get("name").and_then(|n| n.as_str()).map(str::to_string))
         .unwrap_or_else(|| fallback.to_string())
 }
 
 /// The freeplay edges in α/s of the dataset's model, `(α_c/s − 1, α_c/s + 1)`, when its
-/// `freeplay` has an `offset_deg` (else the seed's `±1`, `None`).
+/// freeplay is offset (else the seed's `±1`, `None`).
 fn model_gap_edges(metadata: &BTreeMap<String, String>) -> Option<(f64, f64)> {
-    let model: serde_json::Value = serde_json::from_str(metadata.get(MODEL_KEY)?).ok()?;
-    let freeplay = model.get("freeplay")?;
-    let s = freeplay.get("gap_deg")?.as_f64()?;
-    let centre = freeplay.get("offset_deg")?.as_f64()? / s;
-    (centre.is_finite() && s > 0.0).then_some((centre - 1.0, centre + 1.0))
+    let model: serde_json::Value = serde_json::from_str(metadata.get(keys::MODEL)?).ok()?;
+    let freeplay: FreeplaySpec = serde_json::from_value(model.get("freeplay")?.clone()).ok()?;
+    let centre = freeplay.offset_deg / freeplay.gap_deg;
+    (freeplay.offset_deg != 0.0 && centre.is_finite() && freeplay.gap_deg > 0.0)
+        .then_some((centre - 1.0, centre + 1.0))
 }
 
 /// The swept airspeed range of the resolved spec (`start`/`stop` or `values`).
 fn spec_velocity_range(metadata: &BTreeMap<String, String>) -> Option<(f64, f64)> {
-    let spec: serde_json::Value = serde_json::from_str(metadata.get(SPEC_KEY)?).ok()?;
+    let spec: serde_json::Value = serde_json::from_str(metadata.get(keys::SPEC)?).ok()?;
     let v = spec.get("velocity")?;
     let values: Vec<f64> = match v.get("values").and_then(|x| x.as_array()) {
         Some(a) => a.iter().filter_map(|x| x.as_f64()).collect(),
@@ -330,67 +226,36 @@ fn spec_velocity_range(metadata: &BTreeMap<String, String>) -> Option<(f64, f64)
 
 fn recorded_flutter(metadata: &BTreeMap<String, String>) -> Option<f64> {
     metadata
-        .get(FLUTTER_KEY)
+        .get(keys::FLUTTER_SPEED)
         .and_then(|s| s.trim().parse().ok())
         .filter(|v: &f64| v.is_finite() && *v > 0.0)
 }
 
-impl From<&freeplay_sweep::MapRow> for MapPoint {
-    fn from(row: &freeplay_sweep::MapRow) -> MapPoint {
-        MapPoint {
-            velocity: row.velocity,
-            a0_ratio: row.a0_ratio,
-            parameters: row.parameters.clone(),
-            class: row.class.map(|c| freeplay_sweep::class_name(c).to_string()),
-            period: row.period,
-            pitch_amplitude_ratio: row.pitch_amplitude_ratio,
-            frequency_hz: row.frequency_hz,
-        }
-    }
-}
-
-impl From<&freeplay_sweep::BifurcationRow> for BifurcationPoint {
-    fn from(row: &freeplay_sweep::BifurcationRow) -> BifurcationPoint {
-        BifurcationPoint {
-            velocity: row.velocity,
-            a0_ratio: row.a0_ratio,
-            branch: row.branch.as_str().to_string(),
-            alpha_ratio: row.alpha_ratio,
-        }
-    }
-}
-
-/// A dataset table as a figure shows it: every row as a point, the metadata, the
-/// recorded flutter speed and the title (the spec's name, else `dir`).
-struct Dataset<P> {
-    points: Vec<P>,
+/// A dataset table as a figure shows it: its rows, axes and metadata, the recorded
+/// flutter speed and the title (the spec's name, else `dir`).
+struct Dataset<R> {
+    points: Vec<R>,
     axes: Vec<String>,
     metadata: BTreeMap<String, String>,
     flutter_speed: Option<f64>,
     title: String,
 }
 
-/// Read a table of `dir` with `read` (the dataset module's reader) into points.
-fn read_dataset<R, P>(
-    dir: &Path,
-    read: fn(&Path) -> Result<freeplay_sweep::Table<R>, freeplay_sweep::SweepError>,
-) -> Result<Dataset<P>, PlotError>
-where
-    P: for<'r> From<&'r R>,
-{
-    let table = read(dir).map_err(dataset_error)?;
+/// Read table `R` of `dir` with the dataset module's reader.
+fn read_dataset<R: dataset::Record>(dir: &Path) -> Result<Dataset<R>, PlotError> {
+    let table: Table<R> = dataset::read_table(dir).map_err(dataset_error)?;
     Ok(Dataset {
-        points: table.rows.iter().map(P::from).collect(),
-        axes: table.axes.clone(),
         flutter_speed: recorded_flutter(&table.metadata),
         title: spec_title(&table.metadata, &dir.display().to_string()),
+        points: table.rows,
+        axes: table.axes,
         metadata: table.metadata,
     })
 }
 
 /// Read the map table of a sweep output directory (through the dataset module's reader).
 pub fn read_map(dir: &Path) -> Result<MapData, PlotError> {
-    let d = read_dataset(dir, freeplay_sweep::read_map)?;
+    let d = read_dataset::<MapRow>(dir)?;
     Ok(MapData {
         points: d.points,
         axes: d.axes,
@@ -402,7 +267,7 @@ pub fn read_map(dir: &Path) -> Result<MapData, PlotError> {
 
 /// Read the bifurcation table of a sweep output directory.
 pub fn read_bifurcation(dir: &Path) -> Result<BifurcationData, PlotError> {
-    let d = read_dataset(dir, freeplay_sweep::read_bifurcation)?;
+    let d = read_dataset::<BifurcationRow>(dir)?;
     if !d.axes.is_empty() {
         return Err(PlotError::Data(format!(
             "{}: a bifurcation diagram is of one model, and this dataset has the model-field axes {}; draw its map (freeplay plot map --x/--y/--where), or sweep one model",
@@ -421,19 +286,9 @@ pub fn read_bifurcation(dir: &Path) -> Result<BifurcationData, PlotError> {
     })
 }
 
-/// Metadata key of a branch file's folds and bifurcations (JSON object).
-pub const CONTINUATION_KEY: &str = "freeplay.continuation";
-
-fn bool_of(row: &[(String, Field)], name: &str) -> Option<bool> {
-    match field(row, name)? {
-        Field::Bool(b) => Some(*b),
-        _ => None,
-    }
-}
-
 /// The refined bifurcations listed in a branch file's metadata.
 fn recorded_marks(metadata: &BTreeMap<String, String>) -> Option<Vec<BranchMark>> {
-    let v: serde_json::Value = serde_json::from_str(metadata.get(CONTINUATION_KEY)?).ok()?;
+    let v: serde_json::Value = serde_json::from_str(metadata.get(keys::CONTINUATION)?).ok()?;
     v.get("bifurcations")?
         .as_array()?
         .iter()
@@ -449,70 +304,68 @@ fn recorded_marks(metadata: &BTreeMap<String, String>) -> Option<Vec<BranchMark>
 
 /// Read every branch of a continuation dataset `DIR/branches/`, in file order.
 pub fn read_branches(dir: &Path) -> Result<Vec<ContinuedBranch>, PlotError> {
-    let mut branches = Vec::new();
-    for path in part_files(dir, "branches")? {
-        let (kv, rows) = read_table(&path)?;
-        let mut b = ContinuedBranch::default();
-        let mut flagged = Vec::new();
-        for row in rows {
-            b.branch = f64_of(&row, "branch").map_or(b.branch, |v| v as i64);
-            let point = BranchPoint {
-                velocity: required(&row, "velocity", &path)?,
-                pitch_amplitude_ratio: required(&row, "pitch_amplitude_ratio", &path)?,
-                max_alpha_ratio: required(&row, "max_alpha_ratio", &path)?,
-                min_alpha_ratio: required(&row, "min_alpha_ratio", &path)?,
-                frequency_hz: required(&row, "frequency_hz", &path)?,
-                stable: bool_of(&row, "stable").ok_or_else(|| {
-                    PlotError::Data(format!(
-                        "{}: column `stable` missing or not a boolean",
-                        path.display()
-                    ))
-                })?,
-            };
-            if let Some(kind) = str_of(&row, "bifurcation") {
-                flagged.push(BranchMark {
-                    kind,
-                    velocity: point.velocity,
-                    pitch_amplitude_ratio: point.pitch_amplitude_ratio,
-                });
+    let tables = dataset::read_branches(dir).map_err(dataset_error)?;
+    Ok(tables
+        .into_iter()
+        .map(|table| {
+            let points: Vec<BranchPoint> = table
+                .rows
+                .iter()
+                .map(|r| BranchPoint {
+                    velocity: r.summary.velocity,
+                    pitch_amplitude_ratio: r.summary.pitch_amplitude_ratio,
+                    max_alpha_ratio: r.summary.max_alpha_ratio,
+                    min_alpha_ratio: r.summary.min_alpha_ratio,
+                    frequency_hz: r.summary.frequency_hz,
+                    stable: r.summary.stable,
+                })
+                .collect();
+            let flagged = table
+                .rows
+                .iter()
+                .filter_map(|r| {
+                    Some(BranchMark {
+                        kind: r.bifurcation.clone()?,
+                        velocity: r.summary.velocity,
+                        pitch_amplitude_ratio: r.summary.pitch_amplitude_ratio,
+                    })
+                })
+                .collect();
+            ContinuedBranch {
+                branch: table.rows.last().map_or(0, |r| r.branch),
+                points,
+                marks: recorded_marks(&table.metadata).unwrap_or(flagged),
             }
-            b.points.push(point);
-        }
-        b.marks = recorded_marks(&kv).unwrap_or(flagged);
-        branches.push(b);
-    }
-    Ok(branches)
-}
-
-/// A metadata value under `name` or `freeplay.name`.
-fn meta<'a>(kv: &'a BTreeMap<String, String>, name: &str) -> Option<&'a String> {
-    kv.get(name).or_else(|| kv.get(&format!("freeplay.{name}")))
+        })
+        .collect())
 }
 
 fn meta_f64(kv: &BTreeMap<String, String>, name: &str) -> Option<f64> {
-    meta(kv, name)
+    kv.get(name)
         .and_then(|s| s.trim().parse().ok())
         .filter(|v: &f64| v.is_finite())
 }
 
 /// Read a run file of `freeplay simulate --output`.
 pub fn read_run(path: &Path) -> Result<(RunData, BTreeMap<String, String>), PlotError> {
-    let (kv, rows) = read_table(path)?;
-    if rows.is_empty() {
+    let table = dataset::read_run(path).map_err(dataset_error)?;
+    if table.rows.is_empty() {
         return Err(PlotError::Data(format!("{}: no rows", path.display())));
     }
-    let mut run = RunData::default();
-    for row in &rows {
-        run.t.push(required(row, "t", path)?);
-        run.alpha.push(required(row, "alpha", path)?);
-        run.alpha_dot.push(required(row, "alpha_dot", path)?);
-        run.h.push(required(row, "h", path)?);
-        run.h_dot.push(required(row, "h_dot", path)?);
-    }
-    run.gap_rad = meta_f64(&kv, "gap_rad").filter(|g| *g > 0.0);
-    run.transient = meta_f64(&kv, "transient").unwrap_or(0.0);
-    run.velocity = meta_f64(&kv, "velocity");
-    run.a0_ratio = meta_f64(&kv, "a0_ratio");
+    let kv = table.metadata;
+    let column = |f: fn(&dataset::RunSample) -> f64| table.rows.iter().map(f).collect();
+    let mut run = RunData {
+        t: column(|s| s.t),
+        alpha: column(|s| s.alpha),
+        alpha_dot: column(|s| s.alpha_dot),
+        h: column(|s| s.h),
+        h_dot: column(|s| s.h_dot),
+        gap_rad: meta_f64(&kv, keys::run::GAP_RAD).filter(|g| *g > 0.0),
+        transient: meta_f64(&kv, keys::run::TRANSIENT).unwrap_or(0.0),
+        velocity: meta_f64(&kv, keys::run::VELOCITY),
+        a0_ratio: meta_f64(&kv, keys::run::A0_RATIO),
+        title: String::new(),
+    };
     let name = path
         .file_stem()
         .and_then(|n| n.to_str())
@@ -606,7 +459,7 @@ mod tests {
     /// dataset's model, the seed's ±1 (None) without an offset.
     #[test]
     fn gap_edges_follow_the_model_offset() {
-        let meta = |model: &str| BTreeMap::from([(MODEL_KEY.to_string(), model.to_string())]);
+        let meta = |model: &str| BTreeMap::from([(keys::MODEL.to_string(), model.to_string())]);
         let offset = meta(r#"{"freeplay": {"gap_deg": 0.5, "offset_deg": 0.25}}"#);
         assert_eq!(model_gap_edges(&offset), Some((-0.5, 1.5)));
         assert_eq!(

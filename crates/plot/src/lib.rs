@@ -14,9 +14,9 @@ pub use selection::{MapView, Panel};
 use std::path::Path;
 
 pub use data::{
-    read_bifurcation, read_branches, read_map, read_run, spectrum, BifurcationData,
-    BifurcationPoint, BranchMark, BranchPoint, ContinuedBranch, LcoData, LcoPoint, MapData,
-    MapPoint, RunData, VgCurve, VgData,
+    read_bifurcation, read_branches, read_map, read_run, spectrum, BifurcationData, BifurcationRow,
+    BranchMark, BranchPoint, ContinuedBranch, LcoData, LcoPoint, MapData, MapRow, RunData, VgCurve,
+    VgData,
 };
 
 /// Errors of reading data or rendering a figure.
@@ -194,19 +194,12 @@ mod tests {
     }
 
     fn map_data() -> MapData {
-        let classes = ["damped", "lco", "periodic", "chaotic", "divergent"];
+        let classes = freeplay_classify::ResponseClass::ALL;
         let mut points = Vec::new();
         for (i, u) in (0..10).map(|i| (i, 100.0 + 15.0 * i as f64)) {
             for a in 1..=5 {
-                points.push(MapPoint {
-                    velocity: u,
-                    a0_ratio: a as f64,
-                    parameters: Vec::new(),
-                    class: (i != 9 || a != 5).then(|| classes[i / 2].to_string()),
-                    period: None,
-                    pitch_amplitude_ratio: None,
-                    frequency_hz: None,
-                });
+                points.push(selection::tests::point(u, a as f64, &[]));
+                points.last_mut().unwrap().class = (i != 9 || a != 5).then_some(classes[i / 2]);
             }
         }
         MapData {
@@ -271,10 +264,11 @@ mod tests {
     fn every_other_kind_renders_with_several_colours() {
         let bif = BifurcationData {
             points: (0..200)
-                .map(|i| BifurcationPoint {
+                .map(|i| BifurcationRow {
                     velocity: 150.0 + (i / 10) as f64,
                     a0_ratio: 1.0,
-                    branch: "none".into(),
+                    parameters: Vec::new(),
+                    branch: freeplay_sweep::Branch::None,
                     alpha_ratio: (i % 10) as f64 * 0.5 - 2.0,
                 })
                 .collect(),

@@ -4,7 +4,7 @@
 //! A map dataset has the axes `velocity`, `a0_ratio` and the model-field axes of its
 //! spec (columns named by their paths, e.g. `structure.pitch_stiffness`).
 
-use crate::data::{MapData, MapPoint};
+use crate::data::{MapData, MapRow};
 use crate::PlotError;
 
 /// The most panels one figure draws (one per value of the free axis).
@@ -53,7 +53,7 @@ pub struct Panel<'a> {
     /// `axis = value`, or `None` for a figure of one panel.
     pub caption: Option<String>,
     /// The points drawn, at their `(x, y)`.
-    pub points: Vec<(f64, f64, &'a MapPoint)>,
+    pub points: Vec<(f64, f64, &'a MapRow)>,
 }
 
 /// The axis label of a map axis.
@@ -79,7 +79,7 @@ impl MapData {
     }
 
     /// The value of axis `name` at `p` (`None` when the dataset has no such axis).
-    pub fn coordinate(&self, p: &MapPoint, name: &str) -> Option<f64> {
+    pub fn coordinate(&self, p: &MapRow, name: &str) -> Option<f64> {
         match name {
             "velocity" => Some(p.velocity),
             "a0_ratio" => Some(p.a0_ratio),
@@ -102,7 +102,7 @@ impl MapData {
     }
 
     /// The distinct values of axis `name` over `points`, ascending.
-    fn values<'a>(&self, points: impl Iterator<Item = &'a MapPoint>, name: &str) -> Vec<f64> {
+    fn values<'a>(&self, points: impl Iterator<Item = &'a MapRow>, name: &str) -> Vec<f64> {
         let mut v: Vec<f64> = points.filter_map(|p| self.coordinate(p, name)).collect();
         v.sort_by(f64::total_cmp);
         v.dedup_by(|a, b| same(*a, *b));
@@ -120,7 +120,7 @@ impl MapData {
                 view.x
             )));
         }
-        let mut kept: Vec<&'a MapPoint> = self.points.iter().collect();
+        let mut kept: Vec<&'a MapRow> = self.points.iter().collect();
         for (name, value) in &view.filters {
             self.check_axis(name, "--where")?;
             if *name == view.x || *name == view.y {
@@ -150,7 +150,7 @@ impl MapData {
             })
             .filter(|(_, v)| v.len() > 1)
             .collect();
-        let at = |p: &'a MapPoint| -> Option<(f64, f64, &'a MapPoint)> {
+        let at = |p: &'a MapRow| -> Option<(f64, f64, &'a MapRow)> {
             Some((
                 self.coordinate(p, &view.x)?,
                 self.coordinate(p, &view.y)?,
@@ -193,18 +193,29 @@ impl MapData {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+    use freeplay_classify::ResponseClass;
+    use freeplay_sweep::Status;
 
-    fn point(u: f64, a0: f64, k: f64, m: f64) -> MapPoint {
-        MapPoint {
+    /// A damped map row at `(u, a0)` with the axes' `parameters`.
+    pub(crate) fn point(u: f64, a0: f64, parameters: &[f64]) -> MapRow {
+        MapRow {
             velocity: u,
             a0_ratio: a0,
-            parameters: vec![k, m],
-            class: Some("damped".into()),
+            parameters: parameters.to_vec(),
+            branch: None,
+            class: Some(ResponseClass::Damped),
             period: None,
             pitch_amplitude_ratio: None,
             frequency_hz: None,
+            largest_lyapunov: None,
+            status: Status::Ok,
+            error: None,
+            steps: None,
+            switches: None,
+            note: None,
+            elapsed_s: 0.0,
         }
     }
 
@@ -213,7 +224,7 @@ mod tests {
         for k in [800.0, 2400.0] {
             for m in [0.0, 0.5, 1.0] {
                 for u in [100.0, 200.0] {
-                    points.push(point(u, 2.0, k, m));
+                    points.push(point(u, 2.0, &[k, m]));
                 }
             }
         }

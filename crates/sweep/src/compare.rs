@@ -12,9 +12,8 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use crate::dataset::{class_name, MapRow, MapTable};
 use crate::error::SweepError;
-use crate::output::{class_name, MapRow};
-use crate::read::MapTable;
 
 /// Settings of [`compare_maps`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -248,7 +247,7 @@ pub fn compare_maps(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::Status;
+    use crate::dataset::Status;
     use freeplay_classify::ResponseClass;
 
     fn row(u: f64, a: f64, class: ResponseClass, amp: f64) -> MapRow {

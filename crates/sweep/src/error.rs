@@ -25,6 +25,17 @@ pub enum SweepError {
         /// The error.
         message: String,
     },
+    /// A column of a dataset file is missing, null or of another type (bad input: the file
+    /// is not one this program wrote, or it was damaged).
+    #[error("{}: column `{column}`: {problem}", file.display())]
+    Column {
+        /// The file.
+        file: std::path::PathBuf,
+        /// The column name.
+        column: String,
+        /// What is wrong with it.
+        problem: String,
+    },
     /// Another process holds the lock of the shard being computed (exit code 4 in the CLI).
     #[error("{0}")]
     Busy(String),
@@ -55,6 +66,6 @@ impl SweepError {
 
     /// Whether this is bad input (exit code 2 in the CLI).
     pub fn is_input(&self) -> bool {
-        matches!(self, SweepError::Input(_))
+        matches!(self, SweepError::Input(_) | SweepError::Column { .. })
     }
 }

@@ -10,9 +10,9 @@
 //! - [`engine`]: the run: resume scan, one aerodynamic fit and one state-space system per
 //!   velocity shared by all its points, a local rayon pool pulling tasks in order, each
 //!   point isolated (`catch_unwind`) so a failure becomes a `status = "failed"` row.
-//! - [`output`]: the dataset layout, the schema and the atomic chunk files.
-//! - [`branches`]: the continuation dataset `DIR/branches/` (one file per limit-cycle
-//!   branch of `freeplay continue --output DIR`).
+//! - [`dataset`]: the one owner of the Parquet files: the layout, one row type per table
+//!   (map, bifurcation, branches, run) with its columns, the atomic writes, the reader, the
+//!   resume scan.
 //! - [`status`]: what a dataset directory holds (chunks done, missing, damaged; counts;
 //!   failed points) and finalizing it with `_SUCCESS` (`--status`, `--finalize`).
 //! - [`slurm`]: the job-array, finalize and submit scripts of `--emit-sbatch`.
@@ -38,25 +38,25 @@
 //! The fault-isolation tests make chosen points fail ([`faults`]): the binary reads them
 //! from the environment variable `FREEPLAY_TEST_FAULTS`; a spec has no such field.
 
-pub mod branches;
 pub mod compare;
+pub mod dataset;
 pub mod engine;
 pub mod error;
 pub mod faults;
-pub mod output;
 pub mod plan;
-pub mod read;
 pub mod slurm;
 pub mod spec;
 pub mod status;
 
 pub use compare::{compare_maps, CompareOptions, Comparison, PointChange};
+pub use dataset::{
+    class_name, read_bifurcation, read_map, BifurcationRow, BifurcationTable, Counts, FailedPoint,
+    MapRow, MapTable, Status, Table,
+};
 pub use engine::{run, Observer, RunOptions, Silent, StartInfo, Summary};
 pub use error::SweepError;
 pub use faults::Faults;
-pub use output::{class_name, BifurcationRow, Counts, FailedPoint, MapRow, Status};
 pub use plan::{Branch, Shard};
-pub use read::{read_bifurcation, read_map, BifurcationTable, MapTable, Table};
 pub use spec::{Follow, Kind, Sweep, SweepSpec};
 pub use status::{finalize, inspect, sweep_of_dataset, DatasetStatus};
 

@@ -27,6 +27,13 @@ impl Branch {
             Branch::Down => "down",
         }
     }
+
+    /// The branch of an [`Branch::as_str`] name.
+    pub fn from_name(name: &str) -> Option<Branch> {
+        [Branch::None, Branch::Up, Branch::Down]
+            .into_iter()
+            .find(|b| b.as_str() == name)
+    }
 }
 
 /// One grid point by its indices.

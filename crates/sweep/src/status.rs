@@ -9,9 +9,9 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use crate::engine::{scan, tables, write_success, Existing};
+use crate::dataset::scan::{scan, tables, write_success, Existing};
+use crate::dataset::{keys, part_path, read_failed, read_footer, Counts, FailedPoint};
 use crate::error::SweepError;
-use crate::output::{keys, part_number, part_path, read_failed, read_footer, Counts, FailedPoint};
 use crate::plan::chunks;
 use crate::spec::Sweep;
 
@@ -188,16 +188,7 @@ pub fn finalize(out: &Path, sweep: &Sweep) -> Result<DatasetStatus, SweepError> 
 /// Errors: [`SweepError::Input`] when `out` has no readable chunk, or when the stored spec
 /// no longer resolves to the stored fingerprint (written by another version).
 pub fn sweep_of_dataset(out: &Path) -> Result<Sweep, SweepError> {
-    let map = out.join("map");
-    let mut parts: Vec<usize> = match std::fs::read_dir(&map) {
-        Ok(entries) => entries
-            .flatten()
-            .filter_map(|e| part_number(&e.file_name().to_string_lossy()))
-            .collect(),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
-        Err(e) => return Err(SweepError::io(format!("reading {}", map.display()), e)),
-    };
-    parts.sort_unstable();
+    let parts = crate::dataset::part_numbers(out, "map")?;
     for n in parts {
         let path = part_path(out, "map", n);
         let Ok((kv, _)) = read_footer(&path) else {
@@ -356,10 +347,10 @@ mod tests {
         assert!(finalize(&out, &sweep).unwrap().complete());
         std::fs::remove_file(out.join("_SUCCESS")).unwrap();
         let path = part_path(&out, "map", 0);
-        let (kv, rows) = crate::output::read_footer(&path).unwrap();
+        let (kv, rows) = crate::dataset::read_footer(&path).unwrap();
         assert_eq!(rows, 2);
         let metadata: Vec<(String, String)> = kv.into_iter().collect();
-        let row = crate::output::MapRow {
+        let row = crate::dataset::MapRow {
             velocity: 100.0,
             a0_ratio: 1.0,
             parameters: Vec::new(),
@@ -369,14 +360,14 @@ mod tests {
             pitch_amplitude_ratio: None,
             frequency_hz: None,
             largest_lyapunov: None,
-            status: crate::output::Status::Failed,
+            status: crate::dataset::Status::Failed,
             error: None,
             steps: None,
             switches: None,
             note: None,
             elapsed_s: 0.0,
         };
-        crate::output::write_map(&path, &[row], &[], false, &metadata).unwrap();
+        crate::dataset::write_file(&path, &[row], &Default::default(), &metadata).unwrap();
         let status = finalize(&out, &sweep).unwrap();
         assert_eq!(
             status.damaged_chunks.len(),

@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::{Component, Path, PathBuf};
 
 use anyhow::{Context, Result};
-use freeplay_sweep::output::write_atomic;
+use freeplay_sweep::dataset::write_atomic;
 use freeplay_sweep::slurm::{recorded_tasks, ArrayOptions};
 use freeplay_sweep::{DatasetStatus, Sweep, SweepError};
 

@@ -394,8 +394,7 @@ fn write(
     branch: &Branch,
     summary: &serde_json::Value,
 ) -> Result<(u32, PathBuf)> {
-    use freeplay_sweep::branches::{next_branch, write_branch, CONTINUATION_KEY};
-    use freeplay_sweep::output::keys;
+    use freeplay_sweep::dataset::{keys, next_branch, write_branch};
     let number = match number {
         Some(n) => n,
         None => next_branch(dir).map_err(|e| anyhow::anyhow!("--output: {e}"))?,
@@ -406,7 +405,7 @@ fn write(
             freeplay_sweep::VERSION.to_string(),
         ),
         (keys::MODEL.to_string(), serde_json::to_string(spec)?),
-        (CONTINUATION_KEY.to_string(), summary.to_string()),
+        (keys::CONTINUATION.to_string(), summary.to_string()),
     ];
     let path = write_branch(dir, number, &branch.points, &metadata)
         .map_err(|e| anyhow::anyhow!("--output: {e}"))?;

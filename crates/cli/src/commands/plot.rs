@@ -216,7 +216,7 @@ fn default_beside(model: &Path, suffix: &str) -> PathBuf {
 
 /// The V-g flutter speed of the model JSON recorded in a dataset's metadata.
 fn dataset_flutter_speed(metadata: &std::collections::BTreeMap<String, String>) -> Option<f64> {
-    let spec = ModelSpec::from_json(metadata.get(data::MODEL_KEY)?).ok()?;
+    let spec = ModelSpec::from_json(metadata.get(freeplay_sweep::dataset::keys::MODEL)?).ok()?;
     let airfoil = Airfoil::new(&spec).ok()?;
     let system = FlutterSystem::new(&airfoil, Order::Reduced);
     vg(&system, &AeroTable::new(), &VgOptions::default())
@@ -277,7 +277,7 @@ fn map(args: &MapArgs) -> Result<()> {
         .map(|p| MapSample {
             velocity: p.velocity,
             a0_ratio: p.a0_ratio,
-            class: p.class.as_deref(),
+            class: p.class.map(|c| c.name()),
         })
         .collect();
     let summary = summarize_map(&samples);

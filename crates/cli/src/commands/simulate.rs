@@ -168,31 +168,27 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let class = response.class.map(serde_json::to_value).transpose()?;
     if let Some(path) = &args.output {
-        let rows: Vec<[f64; 6]> = sim
-            .samples
-            .iter()
-            .map(|s| [s.t, s.alpha, s.alpha_dot, s.h, s.h_dot, s.w_le])
-            .collect();
+        use freeplay_sweep::dataset::keys::run as key;
         let metadata: Vec<(String, String)> = [
-            ("velocity", args.velocity.to_string()),
-            ("a0_ratio", args.a0_ratio.to_string()),
-            ("gap_rad", gap.to_string()),
-            ("duration", args.duration.to_string()),
-            ("transient", args.transient.to_string()),
-            ("full_order", args.full_order.to_string()),
-            ("stop", stop.to_string()),
+            (key::VELOCITY, args.velocity.to_string()),
+            (key::A0_RATIO, args.a0_ratio.to_string()),
+            (key::GAP_RAD, gap.to_string()),
+            (key::DURATION, args.duration.to_string()),
+            (key::TRANSIENT, args.transient.to_string()),
+            (key::FULL_ORDER, args.full_order.to_string()),
+            (key::STOP, stop.to_string()),
             (
-                "class",
+                key::CLASS,
                 class.as_ref().map_or("null".into(), |c| c.to_string()),
             ),
-            ("model", serde_json::to_string(&spec)?),
-            ("freeplay_version", env!("CARGO_PKG_VERSION").to_string()),
+            (key::MODEL, serde_json::to_string(&spec)?),
+            (key::VERSION, env!("CARGO_PKG_VERSION").to_string()),
         ]
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect();
         // Bad paths were refused above: what fails here (a full disk) is a runtime failure.
-        freeplay_sweep::output::write_run(path, &rows, &metadata)
+        freeplay_sweep::dataset::write_run(path, &sim.samples, &metadata)
             .map_err(|e| anyhow::anyhow!("--output: {e}"))?;
     }
     if args.json {

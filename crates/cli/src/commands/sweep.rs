@@ -261,7 +261,7 @@ fn continue_branches(sweep: &Sweep, out: &std::path::Path, quiet: bool) -> Resul
         return Ok(());
     };
     let target = out.join("branches");
-    if freeplay_sweep::read::part_files(out, "branches").is_ok() {
+    if freeplay_sweep::dataset::part_files(out, "branches").is_ok() {
         if !quiet {
             eprintln!(
                 "continuation: {} already holds branches; kept",

@@ -1,5 +1,6 @@
 //! The bifurcation diagram: α/s at α̇ = 0 against airspeed, with continued branches.
 
+use freeplay_sweep::Branch;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -31,13 +32,13 @@ impl Figure for Bifurcation<'_> {
         let mut ch = chart(body, "", x, y)?;
         mesh(&mut ch, "Airspeed U (m/s)", "Pitch α/s at dα/dt = 0")?;
         // One colour per (α₀/s, branch) group.
-        let mut groups: Vec<(f64, String)> = Vec::new();
+        let mut groups: Vec<(f64, Branch)> = Vec::new();
         for p in &data.points {
             if !groups
                 .iter()
                 .any(|(a, b)| *a == p.a0_ratio && *b == p.branch)
             {
-                groups.push((p.a0_ratio, p.branch.clone()));
+                groups.push((p.a0_ratio, p.branch));
             }
         }
         let mut keys = Vec::new();
@@ -57,10 +58,9 @@ impl Figure for Bifurcation<'_> {
                     .filter(|p| p.a0_ratio == *a0 && p.branch == *branch)
                     .map(|p| Circle::new((p.velocity, p.alpha_ratio), 2, color.filled())),
             )?;
-            let label = if branch == "none" {
-                format!("α₀/s = {a0}")
-            } else {
-                format!("α₀/s = {a0}, {branch}")
+            let label = match branch {
+                Branch::None => format!("α₀/s = {a0}"),
+                other => format!("α₀/s = {a0}, {}", other.as_str()),
             };
             keys.push((Key::Marker(Shape::Circle, color), label));
         }

@@ -1,5 +1,6 @@
 //! The stability map: the class of every grid point over airspeed and initial pitch.
 
+use freeplay_classify::ResponseClass;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -15,24 +16,34 @@ pub(crate) struct Map<'a> {
     pub panels: Vec<Panel<'a>>,
 }
 
-/// Class name, legend label, marker and colour, in legend order.
-const CLASSES: [(&str, &str, Shape, RGBColor); 5] = [
-    ("damped", "damped", Shape::Circle, RGBColor(0, 114, 178)),
+/// Class, legend label, marker and colour, in legend order.
+const CLASSES: [(ResponseClass, &str, Shape, RGBColor); 5] = [
     (
-        "lco",
+        ResponseClass::Damped,
+        "damped",
+        Shape::Circle,
+        RGBColor(0, 114, 178),
+    ),
+    (
+        ResponseClass::Lco,
         "LCO (period 1)",
         Shape::Triangle,
         RGBColor(0, 158, 115),
     ),
     (
-        "periodic",
+        ResponseClass::Periodic,
         "periodic (n > 1)",
         Shape::Diamond,
         RGBColor(230, 159, 0),
     ),
-    ("chaotic", "chaotic", Shape::Cross, RGBColor(213, 94, 0)),
     (
-        "divergent",
+        ResponseClass::Chaotic,
+        "chaotic",
+        Shape::Cross,
+        RGBColor(213, 94, 0),
+    ),
+    (
+        ResponseClass::Divergent,
         "divergent",
         Shape::Square,
         RGBColor(60, 60, 60),
@@ -65,11 +76,7 @@ impl Figure for Map<'_> {
             // Class by class in legend order, failed points last.
             let styles = CLASSES.iter().map(|c| (Some(c.0), c.2, c.3));
             for (class, shape, color) in styles.chain([(None, FAILED.0, FAILED.1)]) {
-                for &(px, py, _) in panel
-                    .points
-                    .iter()
-                    .filter(|p| p.2.class.as_deref() == class)
-                {
+                for &(px, py, _) in panel.points.iter().filter(|p| p.2.class == class) {
                     marker(&plot, (px, py), shape, color, size)?;
                 }
             }
@@ -79,7 +86,7 @@ impl Figure for Map<'_> {
         }
         let mut keys = Vec::new();
         for (name, label, shape, color) in CLASSES {
-            let n = all().filter(|p| p.2.class.as_deref() == Some(name)).count();
+            let n = all().filter(|p| p.2.class == Some(name)).count();
             if n > 0 {
                 keys.push((Key::Marker(shape, color), format!("{label} ({n})")));
             }

@@ -1,0 +1,100 @@
+//! The dataset: the one owner of every Parquet file freeplay writes or reads.
+//!
+//! # Layout of an output directory `DIR`
+//! - `DIR/map/part-NNNNN.parquet`: one row per grid point ([`MapRow`]);
+//! - `DIR/bifurcation/part-NNNNN.parquet` (bifurcation sweeps): one row per α at α̇ = 0
+//!   after the transient ([`BifurcationRow`]);
+//! - `DIR/branches/part-NNNNN.parquet`: one row per point of continued limit-cycle branch
+//!   NNNNN ([`BranchRow`]);
+//! - `DIR/_SUCCESS` once every chunk of the sweep is on disk;
+//! - a run file `RUN.parquet` of `freeplay simulate --output`: one row per sample
+//!   ([`RunSample`]).
+//!
+//! Every part file carries the key–value metadata of [`keys`] (the program version, the
+//! resolved spec and model, the spec's fingerprint, the chunk number, the counts, the
+//! model-field axes). A file is written to `.NAME.<pid>.tmp` in its directory, fsynced,
+//! renamed to its final name and the directory fsynced: a reader, `--resume` or
+//! `--status` never sees a partial file under a `.parquet` name, and the listing skips
+//! the temporary names ([`part_files`]).
+//!
+//! # One row type per table
+//! Each table is a row type implementing [`Record`]: its [`Record::columns`] list (name,
+//! Parquet type, nullability, and the function that takes the value out of a row) is the
+//! only statement of the schema. The Parquet message, the writer ([`write_part`],
+//! [`write_file`]) and the reader ([`read_table`], [`read_file`], by column name) follow
+//! from it. The sweep engine, `--status`, `--compare`, `freeplay continue`, `simulate
+//! --output`, the plot crate and the tests all read and write through these types.
+//!
+//! # Adding a column: one edit, in the table's file
+//! Say every map row should also record the number of Poincaré points, `section_points`
+//! (`INT64`, null when the point failed). In `dataset/map.rs`:
+//!
+//! ```text
+//! pub struct MapRow {
+//!     …
+//!     /// Section points after the transient.
+//!     pub section_points: Option<i64>,            // 1. the field
+//! }
+//!
+//! // 2. in `impl Record for MapRow`, `columns`, where the column should go:
+//! Column::optional("section_points", Int64, |r: &MapRow| Value::Int64(r.section_points)),
+//!
+//! // 3. in `from_fields`:
+//!     section_points: row.i64("section_points")?,
+//! ```
+//!
+//! Then fill the field where rows are made (the engine's point, `engine/point.rs`). The
+//! writer, the readers, `--status`, `--compare` and the figures need no change; an older
+//! file without the column reads as `None`. The schema test in `tests/tests/sweep.rs`
+//! lists the columns a user sees and is updated with them (it is the published schema).
+//!
+//! The sweep engine's chunk writing, `--status` and the resume scan are in [`scan`] and
+//! `crate::engine`; every file operation they do is one of this module's.
+
+mod bifurcation;
+mod branches;
+mod column;
+mod file;
+pub mod keys;
+mod map;
+mod run;
+pub(crate) mod scan;
+mod table;
+
+pub use bifurcation::BifurcationRow;
+pub use branches::{next_branch, write_branch, BranchRow};
+pub use column::{Column, ColumnType, Fields, Getter, Value};
+pub use file::{is_stale_temp, process_alive, read_footer, sync_dir, temp_pid, write_atomic};
+pub use map::{class_name, read_failed, Counts, FailedPoint, MapRow, Status};
+pub use run::{read_run, write_run, RunSample};
+pub use table::{
+    axes_of, part_files, part_number, part_numbers, part_path, read_file, read_table,
+    temp_part_number, write_file, write_part, Record, Shape, Table,
+};
+
+/// The map table (`DIR/map/`).
+pub type MapTable = Table<MapRow>;
+
+/// The bifurcation table (`DIR/bifurcation/`).
+pub type BifurcationTable = Table<BifurcationRow>;
+
+/// Read `DIR/map/part-*.parquet`.
+pub fn read_map(dir: &std::path::Path) -> Result<MapTable, crate::SweepError> {
+    read_table(dir)
+}
+
+/// Read `DIR/bifurcation/part-*.parquet`.
+pub fn read_bifurcation(dir: &std::path::Path) -> Result<BifurcationTable, crate::SweepError> {
+    read_table(dir)
+}
+
+/// Read every branch of `DIR/branches/`, in part order.
+pub fn read_branches(dir: &std::path::Path) -> Result<Vec<Table<BranchRow>>, crate::SweepError> {
+    part_files(dir, BranchRow::TABLE)?
+        .iter()
+        .map(|p| read_file(p))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests;
