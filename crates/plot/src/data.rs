@@ -469,3 +469,55 @@ mod tests {
         assert_eq!(model_gap_edges(&BTreeMap::new()), None);
     }
 }
+
+/// The figures and `freeplay sweep --status` read a dataset through the same row type: the
+/// map figure's points are the dataset's [`MapRow`]s, and the failed points `--status`
+/// lists are those rows' failed ones; the class counts of both agree.
+#[cfg(test)]
+mod same_types {
+    use super::*;
+    use freeplay_sweep::{inspect, run, FailedPoint, Faults, RunOptions, Shard, Silent, Status, Sweep};
+
+    #[test]
+    fn the_plot_and_status_read_the_same_rows() {
+        let sweeps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps");
+        let text = r#"{"name": "same-types", "model": "models/rigid-ka2400.json",
+            "velocity": {"values": [120, 240]}, "a0_ratio": {"values": [1, 2]},
+            "duration": 0.2, "transient": 0.1, "chunk_size": 2}"#;
+        let sweep = Sweep::from_json(text, &sweeps).unwrap();
+        let out = std::env::temp_dir().join(format!("freeplay-plot-same-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let faults = Faults::parse(
+            r#"[{"velocity": 240, "a0_ratio": 2, "mode": "error"}]"#,
+            "test",
+            &sweep,
+        )
+        .unwrap();
+        let options = RunOptions {
+            out: out.clone(),
+            threads: 1,
+            resume: false,
+            shard: Shard::default(),
+            faults,
+        };
+        run(&sweep, &options, &Silent).unwrap();
+
+        let map = read_map(&out).unwrap();
+        // The figure's points are the dataset's row type itself (this line does not compile
+        // if the plot crate declares its own).
+        let rows: &[freeplay_sweep::MapRow] = &map.points;
+        let status = inspect(&out, &sweep).unwrap();
+        let failed: Vec<FailedPoint> = rows
+            .iter()
+            .filter(|r| r.status == Status::Failed)
+            .map(FailedPoint::from)
+            .collect();
+        assert_eq!(failed.len(), 1);
+        assert_eq!(status.failed_points, failed);
+        let mut counts = freeplay_sweep::Counts::default();
+        rows.iter().for_each(|r| counts.add(r));
+        assert_eq!(status.counts, counts);
+        assert_eq!(rows.len(), 4);
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+}
