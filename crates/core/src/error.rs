@@ -2,20 +2,42 @@
 
 use thiserror::Error;
 
+/// A field of the input that is wrong, named by its dotted path (`structure.chord`,
+/// `axes[0]`, `.` for the document itself): `path: message`.
+///
+/// The one way a parsed input names the field at fault: a model file's parse errors
+/// ([`ModelError::Parse`]) and a sweep spec's field errors are this type.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("{path}: {message}")]
+pub struct FieldError {
+    /// Dotted path of the field.
+    pub path: String,
+    /// What is wrong with it.
+    pub message: String,
+}
+
+impl FieldError {
+    /// The error of the field at `path`.
+    pub fn new(path: impl Into<String>, message: impl Into<String>) -> Self {
+        FieldError {
+            path: path.into(),
+            message: message.into(),
+        }
+    }
+}
+
 /// What went wrong while reading or validating a model.
 ///
 /// Every variant names the offending field with its dotted path (`structure.chord`), so a
 /// user can find it in the file.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ModelError {
-    /// The text is not valid JSON, or a field has the wrong type or is unknown.
-    #[error("{path}: {message}")]
-    Parse {
-        /// Dotted path of the field where parsing stopped (`.` for the document itself).
-        path: String,
-        /// The parser's description of the problem.
-        message: String,
-    },
+    /// The text is not valid JSON, or a field has the wrong type or is unknown: the field
+    /// where parsing stopped and the parser's description of the problem. (Built
+    /// explicitly, not by `From`: a second `From` would leave `?` in closures returning
+    /// `ModelError` without an inferred error type.)
+    #[error(transparent)]
+    Parse(FieldError),
     /// A field parsed but its value is not allowed.
     #[error("{field} {problem}")]
     Invalid {

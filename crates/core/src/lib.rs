@@ -35,5 +35,5 @@ pub mod structure;
 mod test_support;
 
 pub use airfoil::Airfoil;
-pub use error::ModelError;
+pub use error::{FieldError, ModelError};
 pub use model::ModelSpec;

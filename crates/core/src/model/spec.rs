@@ -1,24 +1,64 @@
 //! Serde types of the model file.
+//!
+//! A model file is read in two passes, each with its own path tracker: the file with
+//! `structure` kept as a JSON object, then that object by its `"kind"`, its paths under
+//! `structure`. (Serde's internally tagged enums buffer the object and lose the path of the
+//! offending field.)
 
+use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
 
-use crate::error::ModelError;
+use crate::error::{FieldError, ModelError};
 
-/// A whole model file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A whole model file, read by [`ModelSpec::from_json`] or [`ModelSpec::from_value`]
+/// (which name a bad field by its dotted path; there is no `Deserialize`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelSpec {
     /// The structural model.
     pub structure: StructureSpec,
     /// Unsteady aerodynamics; defaults to [`AeroSpec::default`].
-    #[serde(default)]
     pub aero: AeroSpec,
     /// The pitch freeplay; absent means the linear model.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub freeplay: Option<FreeplaySpec>,
     /// Modal reduction and rational-function approximation.
-    #[serde(default)]
     pub reduction: ReductionSpec,
+}
+
+/// The first pass over a model file.
+mod file {
+    use super::*;
+
+    /// [`super::ModelSpec`] with `structure` still a JSON object, of the same name for
+    /// serde's messages (`expected struct ModelSpec`).
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub(super) struct ModelSpec {
+        pub(super) structure: Map<String, Value>,
+        #[serde(default)]
+        pub(super) aero: AeroSpec,
+        #[serde(default)]
+        pub(super) freeplay: Option<FreeplaySpec>,
+        #[serde(default)]
+        pub(super) reduction: ReductionSpec,
+    }
+}
+
+/// Both passes over a model file (not validated).
+fn read<'de, D>(de: D) -> Result<ModelSpec, FieldError>
+where
+    D: serde::Deserializer<'de>,
+    D::Error: std::fmt::Display,
+{
+    let file: file::ModelSpec = serde_path_to_error::deserialize(de)
+        .map_err(|e| FieldError::new(e.path().to_string(), e.inner().to_string()))?;
+    Ok(ModelSpec {
+        structure: StructureSpec::from_object(file.structure)?,
+        aero: file.aero,
+        freeplay: file.freeplay,
+        reduction: file.reduction,
+    })
 }
 
 /// The structural model, selected by `"kind"`.
@@ -35,66 +75,51 @@ pub enum StructureSpec {
     TypicalSection(TypicalSectionSpec),
 }
 
-/// Marks a nested field path inside a serde error message, so that [`parse_error`] can
-/// splice it onto the outer path (`structure` + `plunge_stiffness`).
-const NESTED_PATH: char = '\u{1}';
+impl StructureSpec {
+    /// The values of `"kind"`.
+    const KINDS: [&'static str; 3] = ["flexible", "rigid", "typical_section"];
 
-impl<'de> Deserialize<'de> for StructureSpec {
-    /// By hand rather than serde's internally tagged enum, whose buffering loses the path of
-    /// the offending field: errors name `structure.<field>`.
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let mut map = serde_json::Map::<String, serde_json::Value>::deserialize(deserializer)?;
-        let kind = match map.remove("kind") {
-            Some(serde_json::Value::String(kind)) => kind,
+    /// The `structure` object of a model file, by its `"kind"`; errors name the field
+    /// `structure.<field>`.
+    fn from_object(mut object: Map<String, Value>) -> Result<StructureSpec, FieldError> {
+        const PATH: &str = "structure";
+        let kind = match object.remove("kind") {
+            Some(Value::String(kind)) => kind,
             Some(other) => {
-                return Err(D::Error::custom(format!(
-                    "{NESTED_PATH}kind{NESTED_PATH}must be a string, got {other}"
-                )))
-            }
-            None => return Err(D::Error::missing_field("kind")),
-        };
-        fn inner<T: serde::de::DeserializeOwned, E: Error>(
-            map: serde_json::Map<String, serde_json::Value>,
-        ) -> Result<T, E> {
-            serde_path_to_error::deserialize(serde_json::Value::Object(map)).map_err(|e| {
-                E::custom(format!(
-                    "{NESTED_PATH}{}{NESTED_PATH}{}",
-                    e.path(),
-                    e.inner()
+                return Err(FieldError::new(
+                    format!("{PATH}.kind"),
+                    format!("must be a string, got {other}"),
                 ))
-            })
+            }
+            None => {
+                return Err(FieldError::new(
+                    PATH,
+                    serde_json::Error::missing_field("kind").to_string(),
+                ))
+            }
+        };
+        fn fields<T: DeserializeOwned>(object: Map<String, Value>) -> Result<T, FieldError> {
+            serde_path_to_error::deserialize(Value::Object(object))
+                .map_err(|e| FieldError::new(within(PATH, e.path()), e.into_inner().to_string()))
         }
         match kind.as_str() {
-            "flexible" => inner(map).map(StructureSpec::Flexible),
-            "rigid" => inner(map).map(StructureSpec::Rigid),
-            "typical_section" => inner(map).map(StructureSpec::TypicalSection),
-            other => Err(D::Error::unknown_variant(
-                other,
-                &["flexible", "rigid", "typical_section"],
+            "flexible" => fields(object).map(StructureSpec::Flexible),
+            "rigid" => fields(object).map(StructureSpec::Rigid),
+            "typical_section" => fields(object).map(StructureSpec::TypicalSection),
+            other => Err(FieldError::new(
+                PATH,
+                serde_json::Error::unknown_variant(other, &Self::KINDS).to_string(),
             )),
         }
     }
 }
 
-/// Turn a path-tracking serde error into [`ModelError::Parse`] with the full dotted path.
-fn parse_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> ModelError {
-    let outer = e.path().to_string();
-    let message = e.inner().to_string();
-    let mut parts = message.splitn(3, NESTED_PATH);
-    match (parts.next(), parts.next(), parts.next()) {
-        (Some(_), Some(inner_path), Some(rest)) => ModelError::Parse {
-            path: if inner_path == "." {
-                outer
-            } else {
-                format!("{outer}.{inner_path}")
-            },
-            message: rest.to_string(),
-        },
-        _ => ModelError::Parse {
-            path: outer,
-            message,
-        },
+/// The dotted path of `inner` (a path inside the value at `outer`) from the document.
+fn within(outer: &str, inner: &serde_path_to_error::Path) -> String {
+    match inner.iter().next() {
+        None => outer.to_string(),
+        Some(serde_path_to_error::Segment::Seq { .. }) => format!("{outer}{inner}"),
+        Some(_) => format!("{outer}.{inner}"),
     }
 }
 
@@ -348,12 +373,14 @@ impl ModelSpec {
     /// Errors name the field by its dotted path: `structure.chord must be > 0, got -1`.
     pub fn from_json(text: &str) -> Result<ModelSpec, ModelError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let spec: ModelSpec = serde_path_to_error::deserialize(&mut *de).map_err(parse_error)?;
+        let spec = read(&mut *de).map_err(ModelError::Parse)?;
         // Strict: nothing but whitespace after the value (two files concatenated, a stray
         // word) is an error with its line and column.
-        de.end().map_err(|e| ModelError::Parse {
-            path: ".".into(),
-            message: format!("text after the JSON value: {e}"),
+        de.end().map_err(|e| {
+            ModelError::Parse(FieldError::new(
+                ".",
+                format!("text after the JSON value: {e}"),
+            ))
         })?;
         spec.validate()?;
         Ok(spec)
@@ -369,7 +396,7 @@ impl ModelSpec {
         value: serde_json::Value,
         limits: &crate::limits::Limits,
     ) -> Result<ModelSpec, ModelError> {
-        let spec: ModelSpec = serde_path_to_error::deserialize(value).map_err(parse_error)?;
+        let spec = read(value).map_err(ModelError::Parse)?;
         spec.validate_with(limits)?;
         Ok(spec)
     }
@@ -385,5 +412,83 @@ impl ModelSpec {
         self.freeplay
             .as_ref()
             .map_or(crate::freeplay::FreeplayLaw::linear(), FreeplaySpec::law)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::model_text;
+
+    /// The parse errors of the seed's flexible model with `from` replaced by `to`, read from
+    /// text and from a value.
+    fn parse_errors(from: &str, to: &str) -> [FieldError; 2] {
+        let text = model_text("flexible-ka2400");
+        assert!(text.contains(from), "{from}");
+        let text = text.replacen(from, to, 1);
+        let value: Value = serde_json::from_str(&text).unwrap();
+        [
+            ModelSpec::from_json(&text).unwrap_err(),
+            ModelSpec::from_value(value).unwrap_err(),
+        ]
+        .map(|e| match e {
+            ModelError::Parse(e) => e,
+            other => panic!("expected a parse error, got {other:?}"),
+        })
+    }
+
+    /// An error inside `structure` names the field under `structure`, whatever the kind,
+    /// and reads the same from text as from a value.
+    #[test]
+    fn nested_errors_carry_the_path_under_structure() {
+        let kind = "\"kind\": \"flexible\"";
+        let cases = [
+            (
+                "\"plunge_stiffness\": 5.0e5",
+                "\"plunge_stiffness\": \"stiff\"",
+                "structure.plunge_stiffness",
+                "invalid type: string \"stiff\", expected f64",
+            ),
+            ("\"chord\": 0.156,", "", "structure", "missing field `chord`"),
+            (
+                kind,
+                "\"kind\": \"typical_section\"",
+                "structure.chord",
+                "unknown field `chord`, expected one of `semichord`, `mass_ratio`, `a_h`, `x_alpha`, `r_alpha_squared`, `frequency_ratio`, `pitch_frequency`, `damping_ratio`",
+            ),
+            (kind, "\"kind\": 5", "structure.kind", "must be a string, got 5"),
+            ("\"kind\": \"flexible\",", "", "structure", "missing field `kind`"),
+            (
+                kind,
+                "\"kind\": \"wobbly\"",
+                "structure",
+                "unknown variant `wobbly`, expected one of `flexible`, `rigid`, `typical_section`",
+            ),
+        ];
+        for (from, to, path, message) in cases {
+            for e in parse_errors(from, to) {
+                assert_eq!(e, FieldError::new(path, message));
+            }
+        }
+    }
+
+    /// Errors outside `structure` keep serde's paths (and, from text, the position).
+    #[test]
+    fn outer_errors_keep_their_paths() {
+        let [text, value] = parse_errors("\"structure\": {", "\"structure\": 5, \"x\": {");
+        assert_eq!(text.path, "structure");
+        assert!(
+            text.message
+                .starts_with("invalid type: integer `5`, expected a map at line"),
+            "{text}"
+        );
+        assert_eq!(value.message, "invalid type: integer `5`, expected a map");
+        let [text, _] = parse_errors("\"mach\": 0.0", "\"mach\": 0.0, \"bogus\": 1");
+        assert_eq!(text.path, "aero.bogus");
+        let e = ModelSpec::from_json("[]").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            ".: invalid length 0, expected struct ModelSpec with 4 elements at line 1 column 2"
+        );
     }
 }
