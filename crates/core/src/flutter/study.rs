@@ -114,30 +114,23 @@ pub struct StudyPoint {
     pub divergence: Option<Divergence>,
 }
 
-/// `spec` with the parameter set to `value` (validated).
+/// `spec` with the parameter set to `value` (validated): [`ModelSpec::with_field`] of its
+/// [`field`](StudyParameter::field), for a strip only.
 pub fn with_parameter(
     spec: &ModelSpec,
     parameter: StudyParameter,
     value: f64,
 ) -> Result<ModelSpec, ModelError> {
-    let mut out = spec.clone();
-    match &mut out.structure {
-        StructureSpec::Flexible(s) | StructureSpec::Rigid(s) => match parameter {
-            StudyParameter::PitchStiffness => s.pitch_stiffness = value,
-            StudyParameter::Thickness => s.thickness = value,
-        },
-        StructureSpec::TypicalSection(_) => {
-            return Err(ModelError::invalid(
-                "structure.kind",
-                format!(
-                    "a study of {} needs a \"flexible\" or \"rigid\" strip, not a typical section",
-                    parameter.field()
-                ),
-            ))
-        }
+    if let StructureSpec::TypicalSection(_) = spec.structure {
+        return Err(ModelError::invalid(
+            "structure.kind",
+            format!(
+                "a study of {} needs a \"flexible\" or \"rigid\" strip, not a typical section",
+                parameter.field()
+            ),
+        ));
     }
-    out.validate()?;
-    Ok(out)
+    spec.with_field(parameter.field(), value)
 }
 
 /// The study over `values`, with the model in `order` and the V-g `options`.

@@ -15,8 +15,10 @@
 //! }
 //! ```
 //! Unknown fields are rejected; every optional field has a documented default. Parse with
-//! [`ModelSpec::from_json`], which also validates.
+//! [`ModelSpec::from_json`], which also validates; set a numeric field by its dotted path
+//! with [`ModelSpec::with_field`].
 
+mod field;
 mod spec;
 mod validate;
 
