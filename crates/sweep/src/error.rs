@@ -1,5 +1,6 @@
 //! Errors of the sweep engine.
 
+use freeplay_core::FieldError;
 use thiserror::Error;
 
 /// What went wrong.
@@ -9,6 +10,10 @@ pub enum SweepError {
     /// the message names the field. Nothing has been written.
     #[error("{0}")]
     Input(String),
+    /// A field of the sweep spec that is wrong, by its dotted path (`velocity.count`,
+    /// `axes[0]`): bad input as [`SweepError::Input`].
+    #[error(transparent)]
+    Field(#[from] FieldError),
     /// Reading or writing the dataset failed.
     #[error("{context}: {source}")]
     Io {
@@ -34,15 +39,9 @@ pub enum SweepError {
 }
 
 impl SweepError {
-    /// A bad spec field: `field message`.
+    /// A bad spec field: `field: message`.
     pub fn spec(field: &str, message: String) -> SweepError {
-        if message.is_empty() {
-            SweepError::Input(field.to_string())
-        } else if message.starts_with(':') {
-            SweepError::Input(format!("{field}{message}"))
-        } else {
-            SweepError::Input(format!("{field}: {message}"))
-        }
+        SweepError::Field(FieldError::new(field, message))
     }
 
     /// An I/O error with context.
@@ -55,6 +54,6 @@ impl SweepError {
 
     /// Whether this is bad input (exit code 2 in the CLI).
     pub fn is_input(&self) -> bool {
-        matches!(self, SweepError::Input(_))
+        matches!(self, SweepError::Input(_) | SweepError::Field(_))
     }
 }

@@ -6,7 +6,7 @@ use freeplay_classify::ClassifyOptions;
 use freeplay_core::limits::Limits;
 use freeplay_core::response::{LyapunovSettings, ResponseOptions};
 use freeplay_core::simulate::Integrator;
-use freeplay_core::{Airfoil, ModelSpec};
+use freeplay_core::{Airfoil, FieldError, ModelSpec};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
@@ -490,7 +490,9 @@ impl Sweep {
         })?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Sweep::from_json(&text, &base).map_err(|e| match e {
-            SweepError::Input(m) => SweepError::Input(format!("{}: {m}", path.display())),
+            SweepError::Input(_) | SweepError::Field(_) => {
+                SweepError::Input(format!("{}: {e}", path.display()))
+            }
             other => other,
         })
     }
@@ -498,10 +500,8 @@ impl Sweep {
     /// Parse and resolve spec text; relative model paths are relative to `base`.
     pub fn from_json(text: &str, base: &Path) -> Result<Sweep, SweepError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let spec: SweepSpec = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
-            let path = e.path().to_string();
-            SweepError::Input(format!("{path}: {}", e.into_inner()))
-        })?;
+        let spec: SweepSpec = serde_path_to_error::deserialize(&mut *de)
+            .map_err(|e| FieldError::new(e.path().to_string(), e.into_inner().to_string()))?;
         de.end()
             .map_err(|e| SweepError::Input(format!("text after the JSON value: {e}")))?;
         Sweep::resolve(spec, base)
@@ -697,67 +697,38 @@ fn resolve_axes(specs: &[AxisSpec]) -> Result<Vec<Axis>, SweepError> {
     Ok(axes)
 }
 
-/// `model` with the field at the dotted `path` set to `value` (an integer when it is one,
-/// so integer fields such as `structure.elements` take it); intermediate objects are
-/// created, so a field left to its default can be an axis.
-fn set_field(model: &mut Value, path: &str, value: f64) -> Result<(), String> {
-    let mut node = model;
-    let parts: Vec<&str> = path.split('.').collect();
-    let (last, parents) = parts.split_last().ok_or("empty path")?;
-    for (depth, p) in parents.iter().enumerate() {
-        let here = parts[..=depth].join(".");
-        let Value::Object(map) = node else {
-            return Err(format!("{here} is not inside an object of the model"));
-        };
-        node = map
-            .entry(p.to_string())
-            .or_insert_with(|| Value::Object(Default::default()));
-        if !node.is_object() {
-            return Err(format!("{here} is not an object of the model"));
-        }
-    }
-    let Value::Object(map) = node else {
-        return Err(format!("{path} is not inside an object of the model"));
-    };
-    if let Some(old) = map.get(*last) {
-        if !old.is_number() {
-            return Err(format!(
-                "{path} is not a numeric field of the model (it is {old})"
-            ));
-        }
-    }
-    let integral = value.fract() == 0.0 && value.abs() < 9.0e15;
-    map.insert(
-        last.to_string(),
-        if integral {
-            Value::from(value as i64)
-        } else {
-            Value::from(value)
-        },
-    );
-    Ok(())
-}
-
-/// Every combination of the axes' values (the last axis fastest), each a validated model;
-/// each axis value is first checked alone so that an error names its axis.
+/// Every combination of the axes' values (the last axis fastest), each a validated model
+/// ([`ModelSpec::with_fields`]); each axis value is first checked alone so that an error
+/// names its axis, and with one axis those models are the variants.
 fn variants(model: &ModelSpec, axes: &[Axis], limits: &Limits) -> Result<Vec<Variant>, SweepError> {
-    let base = serde_json::to_value(model).map_err(|e| SweepError::Other(e.to_string()))?;
-    let build = |assign: &[(&str, f64)]| -> Result<ModelSpec, String> {
-        let mut v = base.clone();
-        for (path, value) in assign {
-            set_field(&mut v, path, *value)?;
-        }
-        ModelSpec::from_value_with(v, limits).map_err(|e| e.to_string())
-    };
+    if axes.is_empty() {
+        return Ok(vec![Variant {
+            values: Vec::new(),
+            model: model.clone(),
+        }]);
+    }
+    let single = axes.len() == 1;
+    let mut alone = Vec::new();
     for (i, axis) in axes.iter().enumerate() {
-        for value in &axis.values {
-            build(&[(&axis.path, *value)]).map_err(|e| {
-                SweepError::spec(
-                    &format!("axes[{i}]"),
-                    format!("{} = {value}: {e}", axis.path),
-                )
-            })?;
+        for &value in &axis.values {
+            let one = model
+                .with_fields(&[(&axis.path, value)], limits)
+                .map_err(|e| {
+                    SweepError::spec(
+                        &format!("axes[{i}]"),
+                        format!("{} = {value}: {e}", axis.path),
+                    )
+                })?;
+            if single {
+                alone.push(Variant {
+                    values: vec![value],
+                    model: one,
+                });
+            }
         }
+    }
+    if single {
+        return Ok(alone);
     }
     let count: usize = axes.iter().map(|a| a.values.len()).product();
     let mut out = Vec::with_capacity(count);
@@ -773,14 +744,10 @@ fn variants(model: &ModelSpec, axes: &[Axis], limits: &Limits) -> Result<Vec<Var
             .zip(&values)
             .map(|(a, v)| (a.path.as_str(), *v))
             .collect();
-        let model = if axes.is_empty() {
-            model.clone()
-        } else {
-            build(&assign).map_err(|e| {
-                let at: Vec<String> = assign.iter().map(|(p, v)| format!("{p} = {v}")).collect();
-                SweepError::spec("axes", format!("{}: {e}", at.join(", ")))
-            })?
-        };
+        let model = model.with_fields(&assign, limits).map_err(|e| {
+            let at: Vec<String> = assign.iter().map(|(p, v)| format!("{p} = {v}")).collect();
+            SweepError::spec("axes", format!("{}: {e}", at.join(", ")))
+        })?;
         out.push(Variant { values, model });
     }
     Ok(out)
@@ -1049,6 +1016,32 @@ mod tests {
             e.contains("× freeplay.preload 1000000 values") && e.contains("max_points"),
             "{e}"
         );
+    }
+
+    /// With one axis the models checked axis value by axis value are the variants: each
+    /// the model with that field set. A spec field's error carries its path.
+    #[test]
+    fn one_axis_variants_and_typed_field_errors() {
+        let s = Sweep::from_json(
+            &spec(r#", "axes": [{"path": "freeplay.preload", "values": [0.5, 1.5]}]"#),
+            &models(),
+        )
+        .unwrap();
+        assert_eq!(s.variants.len(), 2);
+        for (v, preload) in s.variants.iter().zip([0.5, 1.5]) {
+            assert_eq!(v.values, vec![preload]);
+            assert_eq!(
+                v.model,
+                s.model.with_field("freeplay.preload", preload).unwrap()
+            );
+        }
+        let e = Sweep::from_json(&spec("").replace("\"count\": 3", "\"count\": 0"), &models())
+            .unwrap_err();
+        assert!(
+            matches!(&e, SweepError::Field(FieldError { path, .. }) if path == "velocity.count"),
+            "{e:?}"
+        );
+        assert!(e.is_input());
     }
 
     #[test]
