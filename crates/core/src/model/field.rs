@@ -44,12 +44,15 @@ impl ModelSpec {
 /// way; a field that is present must be a number.
 fn set_number(json: &mut Value, path: &str, value: f64) -> Result<(), ModelError> {
     let parts: Vec<&str> = path.split('.').collect();
-    if parts.iter().any(|p| p.is_empty()) {
+    let Some((last, parents)) = parts
+        .split_last()
+        .filter(|_| parts.iter().all(|p| !p.is_empty()))
+    else {
         return Err(ModelError::invalid(
             path,
             "is not a dotted path of a model field such as \"structure.pitch_stiffness\"",
         ));
-    }
+    };
     if !value.is_finite() {
         return Err(ModelError::invalid(
             path,
@@ -57,21 +60,23 @@ fn set_number(json: &mut Value, path: &str, value: f64) -> Result<(), ModelError
         ));
     }
     let mut node = json;
-    for (depth, part) in parts.iter().enumerate() {
-        let Value::Object(map) = node else {
-            return Err(ModelError::invalid(
-                parts[..depth].join("."),
-                "is not an object of the model",
-            ));
-        };
-        if depth + 1 == parts.len() {
-            return put(map, path, part, value);
-        }
-        node = map
+    for (depth, part) in parents.iter().enumerate() {
+        node = object(node, &parts[..depth])?
             .entry(part.to_string())
             .or_insert_with(|| Value::Object(Map::new()));
     }
-    unreachable!("a path has at least one part")
+    put(object(node, parents)?, path, last, value)
+}
+
+/// `node`, the value at the path `at`, as an object.
+fn object<'a>(node: &'a mut Value, at: &[&str]) -> Result<&'a mut Map<String, Value>, ModelError> {
+    match node {
+        Value::Object(map) => Ok(map),
+        _ => Err(ModelError::invalid(
+            at.join("."),
+            "is not an object of the model",
+        )),
+    }
 }
 
 /// `map[key] = value`, an integer when `value` is whole; `path` names the field.
