@@ -294,7 +294,7 @@ fn advance_fixed<const N: usize>(
     let system = dead_band::<N>(ss);
     let mut start = SVector::<f64, N>::zeros();
     start.rows_mut(0, state.len()).copy_from_slice(state);
-    let region = system.band_of(&start);
+    let region = system.region_of(&start);
     let outcome = integrate(
         &system,
         region,
@@ -395,7 +395,7 @@ fn run<const N: usize>(
             ),
             BoundGuard::new(move |_t: f64, x: &SVector<f64, N>| bound - alpha_row.dot(x).abs()),
         );
-        let region = system.band_of(&start);
+        let region = system.region_of(&start);
         integrate(
             &system,
             region,

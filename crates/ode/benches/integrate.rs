@@ -1,7 +1,7 @@
 //! Integrate a 24-state linear chain with a dead-zone spring for 2 s of simulated time.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use freeplay_ode::{integrate, Band, DeadBand, Options};
+use freeplay_ode::{integrate, DeadBand, Options, Region};
 use nalgebra::{SMatrix, SVector};
 
 const M: usize = 12;
@@ -45,14 +45,14 @@ fn bench(cr: &mut Criterion) {
     let mut x0 = SVector::<f64, N>::zeros();
     x0[M] = 1.0; // initial velocity of mass 1
     let opts = Options::default();
-    let out = integrate(&sys, Band::Gap, 0.0, x0, 2.0, &opts, ()).unwrap();
+    let out = integrate(&sys, Region::Gap, 0.0, x0, 2.0, &opts, ()).unwrap();
     eprintln!(
         "24-state dead band, 2 s, rtol 1e-8: steps = {}, rejections = {}, rhs evaluations = {}, switches = {}",
         out.stats.steps, out.stats.rejections, out.stats.rhs_evaluations, out.stats.switches
     );
     cr.bench_function("deadband_24_states_2s", |b| {
         b.iter(|| {
-            integrate(&sys, Band::Gap, 0.0, black_box(x0), 2.0, &opts, ())
+            integrate(&sys, Region::Gap, 0.0, black_box(x0), 2.0, &opts, ())
                 .unwrap()
                 .x
         })

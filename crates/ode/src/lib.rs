@@ -8,12 +8,15 @@
 //! * [`SwitchedSystem`]: a vector field per discrete region and guard functions; the
 //!   region is fixed within each step, crossings are located on the dense output and the
 //!   step is redone exactly to the crossing ([`integrate`]).
+//! * [`Region`]: below / inside / above a band `centre ± s` of a scalar output, the regions
+//!   of the piecewise-affine [`DeadBand`] system and of the exact propagator
+//!   ([`propagate`]); its index picks `A_r`, `b_r`.
 //! * [`Observer`]s outside the stepping loop: [`Sampler`] (fixed output interval),
 //!   [`EventDetector`] (zeros of [`EventFn`]s, e.g. Poincaré points α̇ = 0),
 //!   [`BoundGuard`] (divergence stop, [`StopReason::Bound`]).
 //!
 //! ```
-//! use freeplay_ode::{integrate, Band, DeadBand, Direction, EventDetector, Linear, Options,
+//! use freeplay_ode::{integrate, DeadBand, Direction, EventDetector, Linear, Options, Region,
 //!                    BoundGuard, Sampler, StopReason};
 //! use nalgebra::{Matrix2, Vector2};
 //!
@@ -37,7 +40,7 @@
 //!     Sampler::new(0.0, 0.01, |_t: f64, _x: &Vector2<f64>| samples += 1),
 //!     BoundGuard::new(|_t: f64, x: &Vector2<f64>| 100.0 * s - x[0].abs()),
 //! );
-//! let out = integrate(&sys, Band::Gap, 0.0, Vector2::new(0.0, 1.0), 10.0,
+//! let out = integrate(&sys, Region::Gap, 0.0, Vector2::new(0.0, 1.0), 10.0,
 //!                     &Options::default(), observers).unwrap();
 //! assert_eq!(out.reason, StopReason::End);
 //! assert!(out.stats.switches > 10);
@@ -49,6 +52,7 @@ pub mod control;
 pub mod deadband;
 pub mod error;
 pub mod observer;
+pub mod region;
 pub mod scan;
 pub mod solver;
 pub mod step;
@@ -61,11 +65,12 @@ mod solver_tests;
 
 pub use affine::{propagate, ExactFlow, ExactObserver, ExactOptions, ExactOutcome, TangentSet};
 pub use control::Options;
-pub use deadband::{Band, DeadBand};
+pub use deadband::DeadBand;
 pub use error::OdeError;
 pub use observer::{
     BoundGuard, DenseStep, Event, EventDetector, EventFn, Linear, Observer, Sampler,
 };
+pub use region::{Exit, Region};
 pub use scan::Direction;
 pub use solver::{integrate, Outcome, Stats, StopReason};
 pub use step::{rk_step, RkStep};

@@ -5,26 +5,26 @@ use core::f64::consts::PI;
 use nalgebra::{Matrix2, Matrix4, SVector, Vector2, Vector4};
 
 use crate::{
-    integrate, Band, BoundGuard, DeadBand, DenseStep, Direction, Event, EventDetector, Linear,
-    Observer, Options, Sampler, Smooth, StopReason,
+    integrate, BoundGuard, DeadBand, DenseStep, Direction, Event, EventDetector, Linear, Observer,
+    Options, Region, Sampler, Smooth, StopReason,
 };
 
 /// Records switches (time, from, to) and the integrated state at each switch.
 #[derive(Default)]
 struct SwitchLog {
-    switches: Vec<(f64, Band, Band, Vector2<f64>)>,
+    switches: Vec<(f64, Region, Region, Vector2<f64>)>,
     step_ends: Vec<f64>,
 }
 
-impl Observer<2, Band> for SwitchLog {
+impl Observer<2, Region> for SwitchLog {
     fn wants_dense(&self) -> bool {
         false
     }
-    fn observe(&mut self, step: &DenseStep<'_, 2, Band>) -> usize {
+    fn observe(&mut self, step: &DenseStep<'_, 2, Region>) -> usize {
         self.step_ends.push(step.t_end());
         0
     }
-    fn on_switch(&mut self, t: f64, x: &Vector2<f64>, from: Band, to: Band) {
+    fn on_switch(&mut self, t: f64, x: &Vector2<f64>, from: Region, to: Region) {
         self.switches.push((t, from, to, *x));
     }
 }
@@ -96,7 +96,7 @@ fn crossing_times_match_closed_form() {
     let mut log = SwitchLog::default();
     let out = integrate(
         &sys,
-        Band::Gap,
+        Region::Gap,
         0.0,
         Vector2::new(0.0, v0),
         t_end,
@@ -112,9 +112,9 @@ fn crossing_times_match_closed_form() {
         worst = worst.max((t - te).abs());
         // Alternating pattern Gap→Upper→Gap→Lower→…
         let expect = match i % 4 {
-            0 => Band::Upper,
-            2 => Band::Lower,
-            _ => Band::Gap,
+            0 => Region::Upper,
+            2 => Region::Lower,
+            _ => Region::Gap,
         };
         assert_eq!(*to, expect);
         // The integrated state sits on the surface |x| = s (to the time error × speed).
@@ -163,7 +163,7 @@ fn grazing_double_crossing_within_one_step_is_detected() {
     let mut log = SwitchLog::default();
     integrate(
         &harmonic_bands(s),
-        Band::Gap,
+        Region::Gap,
         0.0,
         x0,
         t_end,
@@ -182,8 +182,8 @@ fn grazing_double_crossing_within_one_step_is_detected() {
     );
     eprintln!("grazing: crossing errors {e1:e}, {e2:e} s");
     assert!(e1 < 1e-7 && e2 < 1e-7);
-    assert_eq!(log.switches[0].2, Band::Upper);
-    assert_eq!(log.switches[1].2, Band::Gap);
+    assert_eq!(log.switches[0].2, Region::Upper);
+    assert_eq!(log.switches[1].2, Region::Gap);
 
     // Evidence that the excursion lies inside one step: integrating the same field without
     // guards (identical step sequence up to t1) gives no step end inside [t1 − 1e-3, t2 + 1e-3].
@@ -210,7 +210,7 @@ fn grazing_double_crossing_within_one_step_is_detected() {
     let s_hi = 1.0 / (1.0 - 1e-6);
     integrate(
         &harmonic_bands(s_hi),
-        Band::Gap,
+        Region::Gap,
         0.0,
         x0,
         t_end,
@@ -234,7 +234,7 @@ fn energy_is_conserved_over_1000_cycles() {
     let mut log = SwitchLog::default();
     let out = integrate(
         &sys,
-        Band::Gap,
+        Region::Gap,
         0.0,
         Vector2::new(0.0, 1.0),
         t_end,
@@ -273,7 +273,7 @@ fn response_is_homogeneous_in_freeplay_and_initial_condition() {
         let sys = deadzone(k_u, k_l, c, s * scale);
         let x0 = Vector2::new(0.02, 0.8) * scale;
         let smp = Sampler::new(0.0, 0.1, |_t: f64, x: &Vector2<f64>| xs.push(*x));
-        let out = integrate(&sys, Band::Gap, 0.0, x0, 50.0, &opts, smp).unwrap();
+        let out = integrate(&sys, Region::Gap, 0.0, x0, 50.0, &opts, smp).unwrap();
         (xs, out.stats.switches)
     };
     let (a, na) = run(1.0);

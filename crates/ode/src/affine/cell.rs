@@ -2,14 +2,14 @@
 //! one, located on the cell's Taylor polynomial of `α`.
 
 use super::poly::{class, Poly};
-use crate::deadband::Band;
+use crate::region::Region;
 use freeplay_numerics::brent;
 
 /// What a guard does when it falls below zero.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Action {
     /// Switch to this band.
-    Switch(Band),
+    Switch(Region),
     /// The divergence bound: stop.
     Stop,
 }
@@ -32,7 +32,7 @@ impl Guard {
 /// The guards of `band` (the band edges `lower < upper`, and `±bound` when given); at most
 /// four.
 pub(crate) fn guards(
-    band: Band,
+    band: Region,
     lower: f64,
     upper: f64,
     bound: Option<f64>,
@@ -43,29 +43,12 @@ pub(crate) fn guards(
         out[n] = g;
         n += 1;
     };
-    match band {
-        Band::Gap => {
-            push(Guard {
-                sigma: -1.0,
-                level: upper,
-                action: Action::Switch(Band::Upper),
-            });
-            push(Guard {
-                sigma: 1.0,
-                level: lower,
-                action: Action::Switch(Band::Lower),
-            });
-        }
-        Band::Upper => push(Guard {
-            sigma: 1.0,
-            level: upper,
-            action: Action::Switch(Band::Gap),
-        }),
-        Band::Lower => push(Guard {
-            sigma: -1.0,
-            level: lower,
-            action: Action::Switch(Band::Gap),
-        }),
+    for exit in band.exits(lower, upper) {
+        push(Guard {
+            sigma: exit.sign(),
+            level: exit.edge,
+            action: Action::Switch(exit.to),
+        });
     }
     if let Some(b) = bound {
         push(Guard {

@@ -4,8 +4,9 @@ use nalgebra::{DMatrix, SMatrix, SVector};
 
 use super::poly::Poly;
 use super::transition::Transition;
-use crate::deadband::{Band, DeadBand};
+use crate::deadband::DeadBand;
 use crate::error::OdeError;
+use crate::region::Region;
 
 /// Degree of the Taylor polynomials (scalar and vector) used inside one cell. With
 /// `ρ·τ ≤ 1/2` the first neglected term is below `2^{-19}/19! ≈ 1.6e-23` of the state.
@@ -198,25 +199,26 @@ impl<const N: usize> ExactFlow<N> {
         let per_sample = (needed / CELLS_PER_INTERVAL as f64).ceil().max(1.0) as usize;
         let h = output_interval / per_sample as f64;
         let cells = (h * rho / CELL_RHO).ceil().max(1.0) as usize;
-        let region = |i: usize| RegionFlow::new(&system.a[i], &system.b[i], &system.c, h, cells);
+        let region = |r: Region| {
+            let i = r.index();
+            RegionFlow::new(&system.a[i], &system.b[i], &system.c, h, cells)
+        };
         let (lower, upper) = (system.lower(), system.upper());
-        let continuous = continuous_across(
-            &system.a[1],
-            &system.b[1],
-            &system.a[2],
-            &system.b[2],
-            &system.c,
-            upper,
-        ) && continuous_across(
-            &system.a[1],
-            &system.b[1],
-            &system.a[0],
-            &system.b[0],
-            &system.c,
-            lower,
-        );
+        // Continuous across both edges of the gap: its field against each neighbour's.
+        let gap = Region::Gap.index();
+        let continuous = Region::Gap.exits(lower, upper).all(|exit| {
+            let to = exit.to.index();
+            continuous_across(
+                &system.a[gap],
+                &system.b[gap],
+                &system.a[to],
+                &system.b[to],
+                &system.c,
+                exit.edge,
+            )
+        });
         Ok(ExactFlow {
-            regions: [region(0), region(1), region(2)],
+            regions: Region::ALL.map(region),
             lower,
             upper,
             h,
@@ -254,15 +256,9 @@ impl<const N: usize> ExactFlow<N> {
         self.continuous
     }
 
-    /// The band of `α` (edges belong to the gap).
-    pub fn band_of(&self, alpha: f64) -> Band {
-        if alpha > self.upper {
-            Band::Upper
-        } else if alpha < self.lower {
-            Band::Lower
-        } else {
-            Band::Gap
-        }
+    /// The region of `α` (edges belong to the gap).
+    pub fn region_of(&self, alpha: f64) -> Region {
+        Region::of(alpha, self.lower, self.upper)
     }
 
     /// The switching output `α = c·x`.
@@ -271,13 +267,13 @@ impl<const N: usize> ExactFlow<N> {
     }
 
     #[inline(always)]
-    pub(crate) fn region(&self, band: Band) -> &RegionFlow<N> {
-        &self.regions[index(band)]
+    pub(crate) fn region(&self, band: Region) -> &RegionFlow<N> {
+        &self.regions[band.index()]
     }
 
     /// `[α, α̇, α̈]` at `x` under `band`'s field.
     #[inline(always)]
-    pub(crate) fn values(&self, band: Band, x: &SVector<f64, N>) -> [f64; 3] {
+    pub(crate) fn values(&self, band: Region, x: &SVector<f64, N>) -> [f64; 3] {
         let r = self.region(band);
         [
             r.taylor_rows[0].dot(x),
@@ -289,7 +285,7 @@ impl<const N: usize> ExactFlow<N> {
     /// `[α, α̇, α̈]` at the interior grid point `j` (1 … m−1) of an interval that starts at
     /// `x0` in `band`.
     #[inline(always)]
-    pub(crate) fn grid_values(&self, band: Band, j: usize, x0: &SVector<f64, N>) -> [f64; 3] {
+    pub(crate) fn grid_values(&self, band: Region, j: usize, x0: &SVector<f64, N>) -> [f64; 3] {
         let r = self.region(band);
         let rows = &r.grid_rows[j - 1];
         let k = &r.grid_constants[j - 1];
@@ -302,7 +298,7 @@ impl<const N: usize> ExactFlow<N> {
 
     /// The Taylor polynomial of `α(τ)` about `x` under `band`'s field.
     #[inline]
-    pub(crate) fn poly(&self, band: Band, x: &SVector<f64, N>) -> Poly {
+    pub(crate) fn poly(&self, band: Region, x: &SVector<f64, N>) -> Poly {
         let r = self.region(band);
         let mut a = [0.0; TAYLOR_DEGREE + 1];
         let mut factorial = 1.0;
@@ -331,14 +327,5 @@ impl<const N: usize> ExactFlow<N> {
             }
         }
         TAYLOR_DEGREE
-    }
-}
-
-/// `[Lower, Gap, Upper]` index of a band.
-pub(crate) fn index(band: Band) -> usize {
-    match band {
-        Band::Lower => 0,
-        Band::Gap => 1,
-        Band::Upper => 2,
     }
 }

@@ -3,11 +3,11 @@
 use nalgebra::SVector;
 
 use super::cell::{guards, locate, needs_opening, Action, Guard};
-use super::flow::{index, ExactFlow};
+use super::flow::ExactFlow;
 use super::tangent::TangentSet;
 use super::transition::{taylor, taylor_linear};
-use crate::deadband::Band;
 use crate::error::OdeError;
+use crate::region::Region;
 use crate::solver::{Stats, StopReason};
 
 /// Immediate re-switches allowed at one point (as the Verner path's entry rule).
@@ -33,7 +33,7 @@ pub trait ExactObserver<const N: usize> {
     fn extremum(&mut self, _t: f64, _alpha: f64, _maximum: bool) {}
     /// A switch at `t` (located to round-off; also the immediate re-switches of the
     /// entry rule).
-    fn switch(&mut self, _t: f64, _from: Band, _to: Band) {}
+    fn switch(&mut self, _t: f64, _from: Region, _to: Region) {}
 }
 
 impl<const N: usize> ExactObserver<N> for () {}
@@ -47,15 +47,15 @@ pub struct ExactOutcome<const N: usize> {
     pub t: f64,
     /// Final state.
     pub x: SVector<f64, N>,
-    /// Final band.
-    pub band: Band,
+    /// Final region.
+    pub band: Region,
     /// Work: `steps` output intervals, `rhs_evaluations` matrix–vector products with an
     /// `N × N` operator (state and tangents), `switches`, `events` (extrema reported);
     /// `rejections` is always 0.
     pub stats: Stats,
     /// Cells opened (searched for events on their Taylor polynomial).
     pub opened_cells: usize,
-    /// Time spent in `[Lower, Gap, Upper]`, s.
+    /// Time spent in `[Lower, Gap, Upper]` (by [`Region::index`]), s.
     pub time_in_band: [f64; 3],
 }
 
@@ -90,7 +90,7 @@ struct Run<'a, O, const N: usize> {
     tangents: &'a mut TangentSet<N>,
     bound: Option<f64>,
     x: SVector<f64, N>,
-    band: Band,
+    band: Region,
     values: [f64; 3],
     t: f64,
     stats: Stats,
@@ -198,7 +198,7 @@ pub(super) fn propagate_portable<O: ExactObserver<N>, const N: usize>(
         tangents,
         bound: options.bound,
         x: *x0,
-        band: flow.band_of(flow.alpha(x0)),
+        band: flow.region_of(flow.alpha(x0)),
         values: [0.0; 3],
         t: 0.0,
         stats: Stats::default(),
@@ -259,7 +259,7 @@ impl<O: ExactObserver<N>, const N: usize> Run<'_, O, N> {
     }
 
     #[inline(always)]
-    fn guards(&self, band: Band, out: &mut [Guard; 4]) -> usize {
+    fn guards(&self, band: Region, out: &mut [Guard; 4]) -> usize {
         guards(band, self.flow.lower, self.flow.upper, self.bound, out)
     }
 
@@ -294,7 +294,7 @@ impl<O: ExactObserver<N>, const N: usize> Run<'_, O, N> {
         if !open {
             self.x = x1;
             self.values = v1;
-            self.time_in_band[index(band)] += t1 - t0;
+            self.time_in_band[band.index()] += t1 - t0;
             self.stats.rhs_evaluations += self.tangents.len();
             self.tangents.apply(|v| r.interval.apply_linear(v));
             return Ok(Flowed::Continue);
@@ -351,7 +351,7 @@ impl<O: ExactObserver<N>, const N: usize> Run<'_, O, N> {
             let Some((tau, action)) = crossing else {
                 self.x = xb;
                 self.values = vb;
-                self.time_in_band[index(band)] += delta;
+                self.time_in_band[band.index()] += delta;
                 self.advance_tangents(band, piece);
                 return Ok(Flowed::Continue);
             };
@@ -367,7 +367,7 @@ impl<O: ExactObserver<N>, const N: usize> Run<'_, O, N> {
             let xs = taylor(&r.a, &r.b, from, step, degree);
             self.stats.rhs_evaluations += degree;
             self.advance_tangents(band, Piece::Taylor(tau));
-            self.time_in_band[index(band)] += tau;
+            self.time_in_band[band.index()] += tau;
             self.x = xs;
             ta += tau;
             self.t = ta;
@@ -406,7 +406,7 @@ impl<O: ExactObserver<N>, const N: usize> Run<'_, O, N> {
     }
 
     #[inline(always)]
-    fn advance_tangents(&mut self, band: Band, piece: Piece) {
+    fn advance_tangents(&mut self, band: Region, piece: Piece) {
         if self.tangents.is_empty() {
             return;
         }
@@ -427,7 +427,7 @@ impl<O: ExactObserver<N>, const N: usize> Run<'_, O, N> {
     /// The entry rule at the current state: starting from `band`, switch on while a
     /// guard of the band is zero (to `8ε`) and the first non-zero derivative of `α` under
     /// its field leaves through it.
-    fn enter(&mut self, mut band: Band) -> Result<Band, OdeError> {
+    fn enter(&mut self, mut band: Region) -> Result<Region, OdeError> {
         for _ in 0..=MAX_IMMEDIATE_SWITCHES {
             let mut g = [GUARD_NONE; 4];
             let ng = guards(band, self.flow.lower, self.flow.upper, None, &mut g);

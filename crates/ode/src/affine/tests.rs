@@ -7,13 +7,13 @@ use nalgebra::{Matrix2, Matrix4, SMatrix, SVector, Vector2, Vector4};
 use super::transition::{taylor, Transition};
 use super::*;
 use crate::solver_tests::{deadzone, exact_crossings, harmonic_bands};
-use crate::{integrate, Band, DeadBand, Options, StopReason};
+use crate::{integrate, DeadBand, Options, Region, StopReason};
 
 #[derive(Default)]
 struct Log {
     samples: Vec<(f64, Vector2<f64>)>,
     extrema: Vec<(f64, f64, bool)>,
-    switches: Vec<(f64, Band, Band)>,
+    switches: Vec<(f64, Region, Region)>,
 }
 
 impl ExactObserver<2> for Log {
@@ -23,7 +23,7 @@ impl ExactObserver<2> for Log {
     fn extremum(&mut self, t: f64, alpha: f64, maximum: bool) {
         self.extrema.push((t, alpha, maximum));
     }
-    fn switch(&mut self, t: f64, from: Band, to: Band) {
+    fn switch(&mut self, t: f64, from: Region, to: Region) {
         self.switches.push((t, from, to));
     }
 }
@@ -110,9 +110,9 @@ fn crossing_times_match_closed_form() {
         assert!(worst < 1e-12 * period, "h = {h}: {worst:e}");
         for (i, sw) in log.switches.iter().enumerate() {
             let expect = match i % 4 {
-                0 => Band::Upper,
-                2 => Band::Lower,
-                _ => Band::Gap,
+                0 => Region::Upper,
+                2 => Region::Lower,
+                _ => Region::Gap,
             };
             assert_eq!(sw.2, expect);
         }
@@ -148,8 +148,8 @@ fn grazing_excursion_inside_one_interval_is_two_crossings() {
     );
     let tolerance = 2.0 * alpha_error.max(f64::EPSILON) / (1.0 - s * s).sqrt();
     assert!(e1 < tolerance && e2 < tolerance, "tolerance {tolerance:e}");
-    assert_eq!(log.switches[0].2, Band::Upper);
-    assert_eq!(log.switches[1].2, Band::Gap);
+    assert_eq!(log.switches[0].2, Region::Upper);
+    assert_eq!(log.switches[1].2, Region::Gap);
     let (_, below) = run(
         &harmonic_bands(1.0 / (1.0 - 1e-9)),
         0.1,
@@ -199,11 +199,11 @@ fn exact_flow_matches_verner() {
     let x0 = Vector2::new(0.0, 1.0);
     let (out, log) = run(&sys, 0.01, x0, 30.0);
     struct Samples(Vec<Vector2<f64>>);
-    impl crate::Observer<2, Band> for Samples {
+    impl crate::Observer<2, Region> for Samples {
         fn wants_dense(&self) -> bool {
             true
         }
-        fn observe(&mut self, step: &crate::DenseStep<'_, 2, Band>) -> usize {
+        fn observe(&mut self, step: &crate::DenseStep<'_, 2, Region>) -> usize {
             let h = 0.01;
             let mut k = (step.t_start() / h).ceil() as usize;
             while (k as f64) * h <= step.t_end() && self.0.len() <= 3000 {
@@ -218,7 +218,7 @@ fn exact_flow_matches_verner() {
     let mut verner = Samples(Vec::new());
     let v = integrate(
         &sys,
-        Band::Gap,
+        Region::Gap,
         0.0,
         x0,
         30.0,
@@ -254,7 +254,10 @@ fn start_on_the_edge_follows_the_flow() {
         b[1] += f;
     }
     let (_, log) = run(&sys, 0.01, Vector2::new(s, 0.0), 0.5);
-    assert_eq!(log.switches.first(), Some(&(0.0, Band::Gap, Band::Upper)));
+    assert_eq!(
+        log.switches.first(),
+        Some(&(0.0, Region::Gap, Region::Upper))
+    );
     for b in &mut sys.b {
         b[1] -= 2.0 * f;
     }
@@ -412,7 +415,7 @@ fn discontinuous_fields_are_refused_for_tangents() {
 struct Trace<const N: usize> {
     samples: Vec<(u64, [u64; N])>,
     events: Vec<(u64, u64, bool)>,
-    switches: Vec<(u64, Band, Band)>,
+    switches: Vec<(u64, Region, Region)>,
 }
 
 impl<const N: usize> ExactObserver<N> for Trace<N> {
@@ -423,7 +426,7 @@ impl<const N: usize> ExactObserver<N> for Trace<N> {
     fn extremum(&mut self, t: f64, alpha: f64, maximum: bool) {
         self.events.push((t.to_bits(), alpha.to_bits(), maximum));
     }
-    fn switch(&mut self, t: f64, from: Band, to: Band) {
+    fn switch(&mut self, t: f64, from: Region, to: Region) {
         self.switches.push((t.to_bits(), from, to));
     }
 }
@@ -531,10 +534,10 @@ fn offset_band_is_the_centred_band_shifted() {
     assert!(a.stats.switches > 10);
     assert!((b.x - a.x - Vector2::new(centre, 0.0)).amax() < 1e-12);
     let options = Options::new(1e-12, 1e-14).unwrap();
-    let va = integrate(&centred, Band::Upper, 0.0, x0, 20.0, &options, ()).unwrap();
+    let va = integrate(&centred, Region::Upper, 0.0, x0, 20.0, &options, ()).unwrap();
     let vb = integrate(
         &shifted,
-        Band::Upper,
+        Region::Upper,
         0.0,
         x0 + Vector2::new(centre, 0.0),
         20.0,
@@ -555,11 +558,11 @@ fn offset_band_is_the_centred_band_shifted() {
         (vb.x - va.x).amax()
     );
     assert_eq!(
-        shifted.band_of(&Vector2::new(centre + 0.5 * s, 0.0)),
-        Band::Gap
+        shifted.region_of(&Vector2::new(centre + 0.5 * s, 0.0)),
+        Region::Gap
     );
     assert_eq!(
-        shifted.band_of(&Vector2::new(centre - 1.5 * s, 0.0)),
-        Band::Lower
+        shifted.region_of(&Vector2::new(centre - 1.5 * s, 0.0)),
+        Region::Lower
     );
 }
