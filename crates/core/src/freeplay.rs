@@ -13,18 +13,13 @@
 //!
 //! and a constant preload moment `M₀` (positive nose up) acts on the pitch equation in
 //! every region. The seed's law is `α_c = 0`, `M_f = 0`, `M₀ = 0`.
+//!
+//! The regions are `freeplay-ode`'s [`Region`] for the band `α_c ± s` of the pitch α
+//! (measured nose up): `Lower` α < α_c − s, `Gap` |α − α_c| ≤ s (edges included), `Upper`
+//! α > α_c + s ([`FreeplayLaw::region_of`]); the law's physics, the moment in each region,
+//! is [`FreeplayLaw::affine`].
 
-/// The three regions of the freeplay: `Lower` α < α_c − s, `Gap` |α − α_c| ≤ s, `Upper`
-/// α > α_c + s.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Region {
-    /// α < α_c − s.
-    Lower,
-    /// |α − α_c| ≤ s.
-    Gap,
-    /// α > α_c + s.
-    Upper,
-}
+use freeplay_ode::Region;
 
 /// The general freeplay law, SI units: see the [module docs](self).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,13 +68,7 @@ impl FreeplayLaw {
 
     /// The region of `alpha` (the edges belong to the gap).
     pub fn region_of(&self, alpha: f64) -> Region {
-        if alpha > self.upper_edge() {
-            Region::Upper
-        } else if alpha < self.lower_edge() {
-            Region::Lower
-        } else {
-            Region::Gap
-        }
+        Region::of(alpha, self.lower_edge(), self.upper_edge())
     }
 
     /// The restoring moment in `region` as `f = k·α + m`: `(k, m)` for pitch stiffness

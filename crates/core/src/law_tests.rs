@@ -1,9 +1,10 @@
 //! The general freeplay law (offset, preload, inner stiffness) through the state space and
 //! the time domain: docs/validation.md, "Freeplay law".
 
+use freeplay_ode::Region;
 use nalgebra::DVector;
 
-use crate::freeplay::{FreeplayLaw, Region};
+use crate::freeplay::FreeplayLaw;
 use crate::simulate::{simulate, Sample, SimulationOptions, Stop};
 use crate::statespace::StateSpace;
 use crate::test_support::{model_text, seed, static_moment_slope};
@@ -96,8 +97,8 @@ fn unit_inner_stiffness_is_the_linear_model_in_the_time_domain() {
         .unwrap();
     let u = 0.95 * uf;
     let ss = StateSpace::with_law(&airfoil, &rfa, u, &law).unwrap();
-    assert_eq!(ss.a_gap, ss.a_engaged);
-    for b in [&ss.b_lower, &ss.b_gap, &ss.b_upper] {
+    assert_eq!(ss.a[Region::Gap.index()], ss.a[Region::Upper.index()]);
+    for b in &ss.b {
         assert_eq!(b.amax(), 0.0);
     }
     let linear = StateSpace::new(&airfoil, &rfa, u, 0.0).unwrap();

@@ -274,10 +274,9 @@ pub fn advance(
 }
 
 fn dead_band<const N: usize>(ss: &StateSpace) -> DeadBand<N> {
-    let engaged = padded_matrix::<N>(&ss.a_engaged);
     DeadBand {
-        a: [engaged, padded_matrix::<N>(&ss.a_gap), engaged],
-        b: [&ss.b_lower, &ss.b_gap, &ss.b_upper].map(padded_vector::<N>),
+        a: ss.a.each_ref().map(padded_matrix::<N>),
+        b: ss.b.each_ref().map(padded_vector::<N>),
         c: padded_vector::<N>(&ss.outputs.alpha),
         s: ss.gap,
         centre: ss.law.offset,
@@ -553,7 +552,7 @@ mod tests {
         let a0 = 0.01;
         let x0 = ss.initial_state(&airfoil, a0).unwrap();
         let sim = simulate(&ss, &x0, &SimulationOptions::new(0.05, 1.0).unwrap()).unwrap();
-        let exact = (&ss.a_engaged * 0.05).exp() * &x0;
+        let exact = (&ss.a[freeplay_ode::Region::Upper.index()] * 0.05).exp() * &x0;
         let alpha_exact = ss.outputs.alpha.dot(&exact);
         let alpha = ss.outputs.alpha.dot(&sim.final_state);
         assert!(

@@ -18,7 +18,10 @@
 //! the gap, 0 inside), and the preload `M₀` adds the generalized force `φ_αᵀM₀`, so
 //! `ẋ = A_r x + b_r` with `A_r = A₀ − [M̄⁻¹k_r φ_αᵀφ_α in the ū̇–ū block]` (`A₀` without
 //! the pitch spring) and `b_r = [M̄⁻¹φ_αᵀ(M₀ − m_r), 0, …]`. For the seed's law
-//! `b_upper = −b_lower = [M̄⁻¹φ_αᵀK_α s, 0, …]` and `b_gap = 0`.
+//! `b_Upper = −b_Lower = [M̄⁻¹φ_αᵀK_α s, 0, …]` and `b_Gap = 0`. The regions are
+//! [`Region`]'s (`freeplay-ode`'s, α measured nose up): `A_r` and `b_r` are
+//! [`StateSpace::a`] and [`StateSpace::b`] at [`Region::index`], as the integrator's
+//! [`freeplay_ode::DeadBand`] takes them.
 //!
 //! `GC` is modal damping with ratio `ζ` in the modes of the reduced linear model (pitch
 //! spring in place), seed eq. (16). At `U = 0` there are no aerodynamic forces and no lag
@@ -32,7 +35,8 @@ use crate::freeplay::FreeplayLaw;
 use crate::structure::modal_damping;
 use crate::Airfoil;
 
-pub use crate::freeplay::Region;
+/// The freeplay regions: below, inside and above the gap `α_c ∓ s`.
+pub use freeplay_ode::Region;
 
 /// Piecewise-linear state-space system `ẋ = A_r x + b_r` of the airfoil at one airspeed.
 #[derive(Debug, Clone)]
@@ -47,16 +51,12 @@ pub struct StateSpace {
     pub modes: usize,
     /// Lag roots used (empty at U = 0).
     pub lag_roots: Vec<f64>,
-    /// `A` of the gap region (pitch spring slack, or `M_f·K_α`).
-    pub a_gap: DMatrix<f64>,
-    /// `A` above and below the gap (pitch spring engaged).
-    pub a_engaged: DMatrix<f64>,
-    /// `b` of the upper region.
-    pub b_upper: DVector<f64>,
-    /// `b` of the gap region (0 for the seed's law).
-    pub b_gap: DVector<f64>,
-    /// `b` of the lower region (`−b_upper` for the seed's law).
-    pub b_lower: DVector<f64>,
+    /// `A_r` of each region `r`, at [`Region::index`] (`[Lower, Gap, Upper]`): the pitch
+    /// spring engaged below and above the gap (the same matrix), slack or `M_f·K_α` in it.
+    pub a: [DMatrix<f64>; 3],
+    /// `b_r` of each region, at [`Region::index`] (for the seed's law
+    /// `b_Lower = −b_Upper` and `b_Gap = 0`).
+    pub b: [DVector<f64>; 3],
     /// Output rows: α, α̇, h, ḣ and the leading-edge displacement `w_le` (positive down).
     pub outputs: Outputs,
 }
@@ -209,27 +209,24 @@ impl StateSpace {
             law: *law,
             modes: n,
             lag_roots: lags,
-            b_upper: forcing(Region::Upper),
-            b_gap: forcing(Region::Gap),
-            b_lower: forcing(Region::Lower),
-            a_gap,
-            a_engaged,
+            a: Region::ALL.map(|region| match region {
+                Region::Gap => a_gap.clone(),
+                Region::Lower | Region::Upper => a_engaged.clone(),
+            }),
+            b: Region::ALL.map(forcing),
             outputs,
         })
     }
 
     /// State size `(2 + M)·n`.
     pub fn size(&self) -> usize {
-        self.a_gap.nrows()
+        self.a[Region::Gap.index()].nrows()
     }
 
     /// `(A_r, b_r)` of a region.
     pub fn region(&self, region: Region) -> (DMatrix<f64>, DVector<f64>) {
-        match region {
-            Region::Gap => (self.a_gap.clone(), self.b_gap.clone()),
-            Region::Upper => (self.a_engaged.clone(), self.b_upper.clone()),
-            Region::Lower => (self.a_engaged.clone(), self.b_lower.clone()),
-        }
+        let i = region.index();
+        (self.a[i].clone(), self.b[i].clone())
     }
 
     /// The static equilibria: in each region `r` whose `A_r` is regular (smallest singular
@@ -239,7 +236,7 @@ impl StateSpace {
     /// free): none is reported there. Whether an equilibrium is stable is the eigenvalues
     /// of `A_r`, not checked here.
     pub fn equilibria(&self) -> Vec<Equilibrium> {
-        [Region::Lower, Region::Gap, Region::Upper]
+        Region::ALL
             .into_iter()
             .filter_map(|region| {
                 let (a, b) = self.region(region);
@@ -301,7 +298,7 @@ impl StateSpace {
 
     /// Eigenvalues (1/s) of the linear system (pitch spring engaged, no gap).
     pub fn linear_eigenvalues(&self) -> Vec<num_complex::Complex64> {
-        self.a_engaged
+        self.a[Region::Upper.index()]
             .clone()
             .complex_eigenvalues()
             .iter()

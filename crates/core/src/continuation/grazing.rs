@@ -16,10 +16,11 @@
 //! (a pitch maximum, where the first and last segments meet) is checked the same way, but a
 //! contact there is not continued through: its excursion is split across the orbit's ends.
 
+use freeplay_ode::Region;
 use nalgebra::DVector;
 
-use super::orbit::{segment_flow, Orbit, Segment};
-use crate::statespace::{Region, StateSpace};
+use super::orbit::{edge, segment_flow, Orbit, Segment};
+use crate::statespace::StateSpace;
 
 /// Samples per segment on which the zeros of `α̇` are bracketed.
 const SAMPLES: usize = 32;
@@ -152,14 +153,12 @@ fn extremum_margin(
     maximum: bool,
 ) -> Option<(f64, Region)> {
     let (lower, upper) = (ss.law.lower_edge(), ss.law.upper_edge());
-    let s = ss.gap;
-    match (region, maximum) {
-        (Region::Gap, true) => Some(((upper - alpha) / s, Region::Upper)),
-        (Region::Gap, false) => Some(((alpha - lower) / s, Region::Lower)),
-        (Region::Lower, true) => Some(((lower - alpha) / s, Region::Gap)),
-        (Region::Upper, false) => Some(((alpha - upper) / s, Region::Gap)),
-        _ => None,
-    }
+    let exit = if maximum {
+        region.rising_exit(lower, upper)
+    } else {
+        region.falling_exit(lower, upper)
+    };
+    exit.map(|exit| (exit.guard(alpha) / ss.gap, exit.to))
 }
 
 /// Every margin of `orbit` (see the module docs).
@@ -249,10 +248,7 @@ pub(crate) fn resegment(ss: &StateSpace, virtual_orbit: &Orbit, contact: Contact
         Contact::Appearing { segment: k, into } => {
             let seg = segments[k];
             let x = starts[k].clone();
-            let level = match (seg.region, into) {
-                (_, Region::Upper) | (Region::Upper, _) => ss.law.upper_edge(),
-                _ => ss.law.lower_edge(),
-            };
+            let level = edge(seg.region, into, &ss.law);
             let (t_extremum, _, _) = extrema(ss, virtual_orbit, k)
                 .into_iter()
                 .filter(|&(_, a, max)| {

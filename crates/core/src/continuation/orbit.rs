@@ -1,6 +1,7 @@
 //! One periodic orbit: segments, the shooting residual and Jacobian, Newton's method and the
 //! Floquet multipliers.
 
+use freeplay_ode::Region;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
@@ -8,7 +9,7 @@ use super::ContinuationError;
 use crate::aero::RationalApproximation;
 use crate::freeplay::FreeplayLaw;
 use crate::simulate::{simulate, SimulationOptions};
-use crate::statespace::{Region, StateSpace};
+use crate::statespace::StateSpace;
 use crate::Airfoil;
 
 /// One segment of an orbit: a region and the time spent in it, s.
@@ -66,7 +67,8 @@ impl Orbit {
         self.segments.iter().map(|s| s.duration).sum()
     }
 
-    /// Regions in order, with the wrap-around segment (same region as the first) merged.
+    /// Regions in order, with the wrap-around segment (same region as the first) merged:
+    /// one letter per [`Region`], `U` upper, `G` gap, `L` lower.
     pub fn signature(&self) -> String {
         let letter = |r: Region| match r {
             Region::Upper => "U",
@@ -128,14 +130,10 @@ pub(crate) fn segment_flow(
     freeplay_ode::affine::augmented_exponential(&a, &b, tau)
 }
 
-/// The band edge between two neighbouring regions: `α_c + s` next to the upper region,
-/// `α_c − s` next to the lower one.
+/// The band edge between two neighbouring regions ([`Region::edge_between`]): `α_c + s`
+/// next to the upper region, `α_c − s` next to the lower one.
 pub(crate) fn edge(a: Region, b: Region, law: &FreeplayLaw) -> f64 {
-    if a == Region::Upper || b == Region::Upper {
-        law.upper_edge()
-    } else {
-        law.lower_edge()
-    }
+    a.edge_between(b, law.lower_edge(), law.upper_edge())
 }
 
 /// The shooting residual of `orbit` on `ss` and, when asked, its Jacobian in the unknowns

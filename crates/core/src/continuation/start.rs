@@ -3,12 +3,12 @@
 
 use super::orbit::{correct, edge, segment_flow, system_at, Orbit, Segment};
 use super::ContinuationError;
+use freeplay_ode::Region;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 use crate::aero::RationalApproximation;
 use crate::flutter::{lco_at, AeroTable, FlutterPoint, LcoOptions};
-use crate::freeplay::Region;
 use crate::response::{respond, ResponseOptions};
 use crate::simulate::{simulate, SimulationOptions};
 use crate::statespace::StateSpace;
@@ -199,7 +199,8 @@ pub fn orbit_from_df(
 fn harmonic_guess(ss: &StateSpace, df: &DfLco) -> Result<Orbit, ContinuationError> {
     let n = ss.size();
     let nf = crate::freeplay::describing_function(df.amplitude_ratio);
-    let a_eq = &ss.a_gap + (&ss.a_engaged - &ss.a_gap) * nf;
+    let (a_gap, a_engaged) = (&ss.a[Region::Gap.index()], &ss.a[Region::Upper.index()]);
+    let a_eq = a_gap + (a_engaged - a_gap) * nf;
     let omega = std::f64::consts::TAU * df.frequency_hz;
     let target = Complex64::new(0.0, omega);
     let lambda = a_eq
