@@ -18,7 +18,7 @@
 //! the gap, 0 inside), and the preload `M₀` adds the generalized force `φ_αᵀM₀`, so
 //! `ẋ = A_r x + b_r` with `A_r = A₀ − [M̄⁻¹k_r φ_αᵀφ_α in the ū̇–ū block]` (`A₀` without
 //! the pitch spring) and `b_r = [M̄⁻¹φ_αᵀ(M₀ − m_r), 0, …]`. For the seed's law
-//! `b_Upper = −b_Lower = [M̄⁻¹φ_αᵀK_α s, 0, …]` and `b_Gap = 0`. The regions are
+//! `b_upper = −b_lower = [M̄⁻¹φ_αᵀK_α s, 0, …]` and `b_gap = 0`. The regions are
 //! [`Region`]'s (`freeplay-ode`'s, α measured nose up): `A_r` and `b_r` are
 //! [`StateSpace::a`] and [`StateSpace::b`] at [`Region::index`], as the integrator's
 //! [`freeplay_ode::DeadBand`] takes them.
@@ -55,7 +55,7 @@ pub struct StateSpace {
     /// spring engaged below and above the gap (the same matrix), slack or `M_f·K_α` in it.
     pub a: [DMatrix<f64>; 3],
     /// `b_r` of each region, at [`Region::index`] (for the seed's law
-    /// `b_Lower = −b_Upper` and `b_Gap = 0`).
+    /// `b_lower = −b_upper` and `b_gap = 0`).
     pub b: [DVector<f64>; 3],
     /// Output rows: α, α̇, h, ḣ and the leading-edge displacement `w_le` (positive down).
     pub outputs: Outputs,

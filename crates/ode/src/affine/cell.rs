@@ -8,7 +8,7 @@ use freeplay_numerics::brent;
 /// What a guard does when it falls below zero.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Action {
-    /// Switch to this band.
+    /// Switch to this region.
     Switch(Region),
     /// The divergence bound: stop.
     Stop,
