@@ -2,12 +2,15 @@
 //! crossing a band.
 
 /// The region of a piecewise-affine system `ẋ = A_r x + b_r` switched on a scalar output
-/// `α = c·x` crossing the band `[lower, upper] = [centre − half_width, centre + half_width]`
-/// (for the airfoil: the pitch α, measured nose up, and the freeplay gap):
+/// `α = c·x` crossing the band `[lower, upper] = [centre − half_width, centre + half_width]`:
 ///
 /// * [`Region::Lower`]: below the band, `α < lower`;
 /// * [`Region::Gap`]: inside it, `lower ≤ α ≤ upper` (both edges belong to the gap);
 /// * [`Region::Upper`]: above it, `α > upper`.
+///
+/// Below and above are in the sense of increasing `α`, whatever `α` is: for a pitch angle
+/// measured nose up (the freeplay of `freeplay-core`, the band its gap `α_c ± s`), `Upper`
+/// is nose up beyond the gap and `Lower` nose down beyond it.
 ///
 /// [`Region::index`] (`[Lower, Gap, Upper]` = `0, 1, 2`, the order of [`Region::ALL`])
 /// picks `A_r` and `b_r` out of the per-region arrays (e.g. [`DeadBand`](crate::DeadBand)'s
