@@ -3,17 +3,16 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::region::{Exit, Region};
+use crate::region::Region;
 use crate::system::SwitchedSystem;
 
 /// Piecewise-affine system with a dead band of half-width `s` about `centre` on `α = c·x`:
 /// `ẋ = a[r] x + b[r]` in region `r` (indexed by [`Region::index`], `[Lower, Gap, Upper]`),
 /// with edges `α_lo = centre − s` and `α_hi = centre + s`.
 ///
-/// Guards, one per exit of the region ([`Region::rising_exit`] first, then
-/// [`Region::falling_exit`]): in `Gap`, `α_hi − α ≥ 0` (guard 0, → `Upper`) and
-/// `α − α_lo ≥ 0` (guard 1, → `Lower`); in `Upper`, `α − α_hi ≥ 0` (→ `Gap`); in `Lower`,
-/// `α_lo − α ≥ 0` (→ `Gap`). Guard rates are exact (`±c·ẋ`).
+/// Guard `k` of a region is its [`Region::exit`] `k`: in `Gap`, `α_hi − α ≥ 0` (guard 0,
+/// → `Upper`) and `α − α_lo ≥ 0` (guard 1, → `Lower`); in `Upper`, `α − α_hi ≥ 0`
+/// (→ `Gap`); in `Lower`, `α_lo − α ≥ 0` (→ `Gap`). Guard rates are exact (`±c·ẋ`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DeadBand<const N: usize> {
     /// System matrices `[Lower, Gap, Upper]`.
@@ -45,15 +44,6 @@ impl<const N: usize> DeadBand<N> {
     pub fn region_of(&self, x: &SVector<f64, N>) -> Region {
         Region::of(self.alpha(x), self.lower(), self.upper())
     }
-    /// Exit `k` of `region` in [`Region::exits`] order (the last one for a larger `k`).
-    #[inline(always)]
-    fn exit(&self, region: Region, k: usize) -> Exit {
-        region
-            .exits(self.lower(), self.upper())
-            .take(k + 1)
-            .last()
-            .expect("every region has an exit")
-    }
 }
 
 impl<const N: usize> SwitchedSystem<N> for DeadBand<N> {
@@ -65,12 +55,12 @@ impl<const N: usize> SwitchedSystem<N> for DeadBand<N> {
     }
 
     fn guard_count(&self, region: Region) -> usize {
-        region.exits(self.lower(), self.upper()).count()
+        region.exit_count()
     }
 
     fn guard(&self, region: Region, k: usize, _t: f64, x: &SVector<f64, N>) -> f64 {
         let a = self.alpha(x);
-        self.exit(region, k).guard(a)
+        region.exit(k, self.lower(), self.upper()).guard(a)
     }
 
     fn guard_rate(
@@ -81,10 +71,10 @@ impl<const N: usize> SwitchedSystem<N> for DeadBand<N> {
         _x: &SVector<f64, N>,
         xdot: &SVector<f64, N>,
     ) -> Option<f64> {
-        Some(self.exit(region, k).sign() * self.c.dot(xdot))
+        Some(region.exit(k, self.lower(), self.upper()).sign() * self.c.dot(xdot))
     }
 
     fn next_region(&self, region: Region, k: usize, _t: f64, _x: &SVector<f64, N>) -> Region {
-        self.exit(region, k).to
+        region.exit(k, self.lower(), self.upper()).to
     }
 }

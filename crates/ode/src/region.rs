@@ -64,47 +64,47 @@ impl Region {
         }
     }
 
-    /// Where `α` leaves this region rising: the edge it crosses and the region above
-    /// (`Lower` → `Gap` through `lower`, `Gap` → `Upper` through `upper`; none from
-    /// `Upper`).
+    /// How many ways out of the region there are: two from `Gap`, one from `Lower` and
+    /// `Upper`.
     #[inline(always)]
-    pub fn rising_exit(self, lower: f64, upper: f64) -> Option<Exit> {
-        let above = match self {
-            Region::Lower => Region::Gap,
-            Region::Gap => Region::Upper,
-            Region::Upper => return None,
-        };
-        Some(Exit {
-            rising: true,
-            edge: self.edge_between(above, lower, upper),
-            to: above,
-        })
+    pub fn exit_count(self) -> usize {
+        match self {
+            Region::Gap => 2,
+            Region::Lower | Region::Upper => 1,
+        }
     }
 
-    /// Where `α` leaves this region falling: the edge it crosses and the region below
-    /// (`Upper` → `Gap` through `upper`, `Gap` → `Lower` through `lower`; none from
-    /// `Lower`).
+    /// Exit `k` of the region (`k < exit_count()`; a larger `k` gives the last one), the
+    /// rising one first: from `Gap`, 0 rises through `upper` into `Upper` and 1 falls
+    /// through `lower` into `Lower`; from `Upper`, α falls through `upper` into `Gap`; from
+    /// `Lower`, it rises through `lower` into `Gap`.
     #[inline(always)]
-    pub fn falling_exit(self, lower: f64, upper: f64) -> Option<Exit> {
-        let below = match self {
-            Region::Upper => Region::Gap,
-            Region::Gap => Region::Lower,
-            Region::Lower => return None,
+    pub fn exit(self, k: usize, lower: f64, upper: f64) -> Exit {
+        let (rising, edge, to) = match (self, k) {
+            (Region::Gap, 0) => (true, upper, Region::Upper),
+            (Region::Gap, _) => (false, lower, Region::Lower),
+            (Region::Upper, _) => (false, upper, Region::Gap),
+            (Region::Lower, _) => (true, lower, Region::Gap),
         };
-        Some(Exit {
-            rising: false,
-            edge: self.edge_between(below, lower, upper),
-            to: below,
-        })
+        Exit { rising, edge, to }
     }
 
-    /// The exits of the region in guard order: the rising one first, then the falling
-    /// one (two from `Gap`, one from `Lower` and `Upper`).
+    /// The exits of the region in order ([`Region::exit`] `0 … exit_count() − 1`).
     #[inline(always)]
     pub fn exits(self, lower: f64, upper: f64) -> impl Iterator<Item = Exit> {
-        self.rising_exit(lower, upper)
-            .into_iter()
-            .chain(self.falling_exit(lower, upper))
+        (0..self.exit_count()).map(move |k| self.exit(k, lower, upper))
+    }
+
+    /// Where `α` leaves this region rising: `Lower` → `Gap` through `lower`, `Gap` →
+    /// `Upper` through `upper`; none from `Upper`.
+    pub fn rising_exit(self, lower: f64, upper: f64) -> Option<Exit> {
+        self.exits(lower, upper).find(|exit| exit.rising)
+    }
+
+    /// Where `α` leaves this region falling: `Upper` → `Gap` through `upper`, `Gap` →
+    /// `Lower` through `lower`; none from `Lower`.
+    pub fn falling_exit(self, lower: f64, upper: f64) -> Option<Exit> {
+        self.exits(lower, upper).find(|exit| !exit.rising)
     }
 }
 
@@ -170,6 +170,18 @@ mod tests {
             [(true, upper, Region::Upper), (false, lower, Region::Lower)]
         );
         assert_eq!(exits(Region::Upper), [(false, upper, Region::Gap)]);
+        for r in Region::ALL {
+            for exit in r.exits(lower, upper) {
+                assert_eq!(exit.edge, r.edge_between(exit.to, lower, upper));
+            }
+            assert_eq!(r.exits(lower, upper).count(), r.exit_count());
+        }
+        assert_eq!(
+            Region::Gap.falling_exit(lower, upper),
+            Region::Gap.exits(lower, upper).nth(1)
+        );
+        assert_eq!(Region::Upper.rising_exit(lower, upper), None);
+        assert_eq!(Region::Lower.falling_exit(lower, upper), None);
         let exit = Region::Gap.rising_exit(lower, upper).unwrap();
         assert_eq!((exit.guard(1.0), exit.sign()), (0.5, -1.0));
     }

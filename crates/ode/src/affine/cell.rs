@@ -43,7 +43,8 @@ pub(crate) fn guards(
         out[n] = g;
         n += 1;
     };
-    for exit in band.exits(lower, upper) {
+    for k in 0..band.exit_count() {
+        let exit = band.exit(k, lower, upper);
         push(Guard {
             sigma: exit.sign(),
             level: exit.edge,
