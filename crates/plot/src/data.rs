@@ -476,7 +476,9 @@ mod tests {
 #[cfg(test)]
 mod same_types {
     use super::*;
-    use freeplay_sweep::{inspect, run, FailedPoint, Faults, RunOptions, Shard, Silent, Status, Sweep};
+    use freeplay_sweep::{
+        inspect, run, FailedPoint, Faults, RunOptions, Shard, Silent, Status, Sweep,
+    };
 
     #[test]
     fn the_plot_and_status_read_the_same_rows() {

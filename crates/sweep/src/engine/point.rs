@@ -10,8 +10,10 @@ use freeplay_classify::ResponseClass;
 use freeplay_core::family::ModelFamily;
 use freeplay_core::model::MachSpec;
 use freeplay_core::response::{reference_angle, respond, respond_from, Response};
+use freeplay_core::simulate::SimulationError;
 use freeplay_core::statespace::StateSpace;
 use freeplay_core::Airfoil;
+use freeplay_core::ModelError;
 use nalgebra::DVector;
 
 use super::Observer;
@@ -24,11 +26,40 @@ use crate::spec::Sweep;
 /// The shared work: each model's airfoil and Roger fit built once per distinct value of
 /// what they depend on ([`ModelFamily`]), and one state-space system per model and
 /// velocity, built on first use.
+/// Why a model's shared parts at one airspeed could not be built (cached with them: the
+/// same error for every point that needs them).
+#[derive(Debug, Clone, thiserror::Error)]
+pub(super) enum SetupError {
+    /// The model's airfoil (structure, modes, aerodynamics).
+    #[error("model: {0}")]
+    Model(ModelError),
+    /// The Roger fit at this airspeed's Mach number.
+    #[error("aerodynamic fit at U = {velocity}: {source}")]
+    Fit { velocity: f64, source: ModelError },
+    /// The state space at this airspeed.
+    #[error("state space at U = {velocity}: {source}")]
+    StateSpace { velocity: f64, source: ModelError },
+}
+
+/// Why a point failed (its row's `error` column is this error's text).
+#[derive(Debug, thiserror::Error)]
+enum PointError {
+    /// Its model or airspeed could not be set up.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// The time response failed.
+    #[error(transparent)]
+    Response(#[from] SimulationError),
+    /// The fault-isolation tests' injected error.
+    #[error("injected error (test hook)")]
+    Injected,
+}
+
 pub(super) struct Aero<'a> {
     sweep: &'a Sweep,
     pub(super) family: ModelFamily,
     /// Index `variant · velocities + velocity`.
-    systems: Vec<OnceLock<Result<Arc<StateSpace>, String>>>,
+    systems: Vec<OnceLock<Result<Arc<StateSpace>, SetupError>>>,
 }
 
 impl<'a> Aero<'a> {
@@ -54,13 +85,13 @@ impl<'a> Aero<'a> {
     }
 
     /// The airfoil of model `variant`.
-    fn airfoil(&self, variant: usize) -> Result<Arc<Airfoil>, String> {
+    fn airfoil(&self, variant: usize) -> Result<Arc<Airfoil>, SetupError> {
         self.family
             .airfoil(&self.sweep.variants[variant].model)
-            .map_err(|e| format!("model: {e}"))
+            .map_err(SetupError::Model)
     }
 
-    pub(super) fn system(&self, variant: usize, vi: usize) -> Result<Arc<StateSpace>, String> {
+    pub(super) fn system(&self, variant: usize, vi: usize) -> Result<Arc<StateSpace>, SetupError> {
         let sweep = self.sweep;
         self.systems[variant * sweep.velocities.len() + vi]
             .get_or_init(|| {
@@ -70,10 +101,16 @@ impl<'a> Aero<'a> {
                 let rfa = self
                     .family
                     .rational_fit(&airfoil, airfoil.mach_at(u))
-                    .map_err(|e| format!("aerodynamic fit at U = {u}: {e}"))?;
+                    .map_err(|source| SetupError::Fit {
+                        velocity: u,
+                        source,
+                    })?;
                 StateSpace::with_law(&airfoil, &rfa, u, &model.freeplay_law())
                     .map(Arc::new)
-                    .map_err(|e| format!("state space at U = {u}: {e}"))
+                    .map_err(|source| SetupError::StateSpace {
+                        velocity: u,
+                        source,
+                    })
             })
             .clone()
     }
@@ -135,13 +172,13 @@ impl Runner<'_> {
         let a0_ratio = sweep.a0_ratios[point.a0];
         let injection = self.faults.at(velocity, a0_ratio);
         let start = Instant::now();
-        let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Response, String> {
+        let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Response, PointError> {
             match injection {
                 Some(InjectionMode::Panic) => {
                     panic!("injected panic (test hook) at U = {velocity}, a0/s = {a0_ratio}")
                 }
                 Some(InjectionMode::Error) => {
-                    return Err("injected error (test hook)".to_string());
+                    return Err(PointError::Injected);
                 }
                 _ => {}
             }
@@ -154,8 +191,7 @@ impl Runner<'_> {
                     a0_ratio,
                     &sweep.options,
                 ),
-            }
-            .map_err(|e| e.to_string())?;
+            }?;
             if injection == Some(InjectionMode::Nan) {
                 response.pitch_amplitude_ratio = f64::NAN;
             }
@@ -182,7 +218,7 @@ impl Runner<'_> {
         let response = match outcome {
             Ok(Ok(r)) => r,
             Ok(Err(e)) => {
-                row.error = Some(e);
+                row.error = Some(e.to_string());
                 return PointResult {
                     row,
                     poincare: Vec::new(),
