@@ -88,6 +88,13 @@ enum Command {
 
 /// Die quietly when stdout is a closed pipe (`freeplay ... | head`), as Unix tools do,
 /// instead of panicking in `println!` (Rust ignores SIGPIPE by default).
+/// Print `value` as one line of JSON with the keys of every object sorted: the order the
+/// JSON of `simulate`, `continue`, `plot` and `classify` has always had.
+fn print_sorted_json<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
+    println!("{}", serde_json::to_value(value)?);
+    Ok(())
+}
+
 fn restore_sigpipe() {
     #[cfg(unix)]
     // SAFETY: sets one signal's disposition to the default, at the start of `main`, before

@@ -8,9 +8,11 @@ use freeplay_classify::{
 };
 
 use crate::error::ModelError;
+use serde::Serialize;
+
 use crate::simulate::{
     simulate, simulate_with_tangents, AeroFlow, Integrator, PoincarePoint, Simulation,
-    SimulationError, SimulationOptions, Stop, TangentRequest,
+    SimulationError, SimulationOptions, Stop, TangentLyapunov, TangentRequest,
 };
 use crate::statespace::StateSpace;
 use crate::Airfoil;
@@ -348,6 +350,146 @@ pub fn respond_from(
         classification,
         note,
     })
+}
+
+/// The whole Lyapunov spectrum of the response [`respond`] computes with the same
+/// arguments (one tangent vector per state, exact integrator), measured after the
+/// transient; `None` when the tangent flow gives none.
+pub fn lyapunov_spectrum(
+    airfoil: &Airfoil,
+    ss: &StateSpace,
+    a0_ratio: f64,
+    options: &ResponseOptions,
+) -> Result<Option<TangentLyapunov>, SimulationError> {
+    let alpha0 = a0_ratio * reference_angle(ss);
+    let x0 = ss
+        .initial_state(airfoil, alpha0)
+        .map_err(|e| SimulationError::Option {
+            field: "initial_state",
+            problem: e.to_string(),
+        })?;
+    let sim_options = options.simulation_options(ss, alpha0)?;
+    let (_, spectrum) = simulate_with_tangents(
+        ss,
+        &x0,
+        &sim_options,
+        TangentRequest::Spectrum,
+        options.transient,
+    )?;
+    Ok(spectrum)
+}
+
+/// What a run was asked for and on what system: the parameters [`RunSummary`] reports
+/// beside the response.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSetup {
+    /// Airspeed, m/s.
+    pub velocity: f64,
+    /// α₀ over the reference angle.
+    pub a0_ratio: f64,
+    /// The freeplay half-gap s, rad.
+    pub gap_rad: f64,
+    /// The integrator.
+    pub integrator: Integrator,
+    /// The state size of the system.
+    pub state_size: usize,
+    /// The aerodynamic lag roots of its rational-function approximation.
+    pub lag_roots: Vec<f64>,
+}
+
+/// A Lyapunov spectrum as reported: the exponents, their sum and the mean trace it equals.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpectrumSummary {
+    /// Exponents, 1/s, the largest first.
+    pub exponents: Vec<f64>,
+    /// Their sum, 1/s.
+    pub sum: f64,
+    /// The time average of `tr A` along the orbit, 1/s.
+    pub mean_trace: f64,
+    /// Measured time, s.
+    pub measured_time: f64,
+}
+
+impl From<&TangentLyapunov> for SpectrumSummary {
+    fn from(l: &TangentLyapunov) -> SpectrumSummary {
+        SpectrumSummary {
+            exponents: l.exponents.clone(),
+            sum: l.exponents.iter().sum(),
+            mean_trace: l.mean_trace,
+            measured_time: l.measured_time,
+        }
+    }
+}
+
+/// The summary of one run (`freeplay simulate --json`): its setup, how it ended, the
+/// response and its class, the integrator's work and, if computed, the Lyapunov spectrum.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// What was run.
+    #[serde(flatten)]
+    pub setup: RunSetup,
+    /// Final time, s.
+    pub final_time: f64,
+    /// How the run ended.
+    pub stop: Stop,
+    /// max |α|/s after the transient.
+    pub pitch_amplitude_ratio: f64,
+    /// Dominant frequency after the transient, Hz.
+    pub frequency_hz: Option<f64>,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected step attempts.
+    pub rejections: usize,
+    /// Evaluations of the vector field.
+    pub rhs_evaluations: usize,
+    /// Region switches.
+    pub switches: usize,
+    /// α/s at every α̇ = 0 after the transient.
+    pub poincare: Vec<f64>,
+    /// The class, `None` when undecided.
+    pub class: Option<ResponseClass>,
+    /// Period n of a periodic orbit.
+    pub period: Option<usize>,
+    /// The classifier's largest Lyapunov exponent, 1/s.
+    pub largest_lyapunov: Option<f64>,
+    /// Where it came from.
+    pub lyapunov_source: Option<LyapunovSource>,
+    /// The whole spectrum, when asked for.
+    pub lyapunov_spectrum: Option<SpectrumSummary>,
+    /// Why the class is what it is, or why there is none.
+    pub note: String,
+}
+
+impl RunSummary {
+    /// The summary of `response`, run as `setup` says, with its spectrum if computed.
+    pub fn new(
+        setup: RunSetup,
+        response: &Response,
+        spectrum: Option<&TangentLyapunov>,
+    ) -> RunSummary {
+        let sim = &response.simulation;
+        RunSummary {
+            setup,
+            final_time: sim.final_time,
+            stop: sim.stop,
+            pitch_amplitude_ratio: response.pitch_amplitude_ratio,
+            frequency_hz: response.frequency_hz,
+            steps: sim.stats.steps,
+            rejections: sim.stats.rejections,
+            rhs_evaluations: sim.stats.rhs_evaluations,
+            switches: sim.stats.switches,
+            poincare: response.poincare.clone(),
+            class: response.class,
+            period: response.period,
+            largest_lyapunov: response
+                .classification
+                .as_ref()
+                .and_then(|c| c.largest_lyapunov),
+            lyapunov_source: response.lyapunov_source,
+            lyapunov_spectrum: spectrum.map(SpectrumSummary::from),
+            note: response.note.clone(),
+        }
+    }
 }
 
 /// The largest Lyapunov exponent from the tangent flow of the exact propagator along the

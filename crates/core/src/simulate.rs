@@ -150,8 +150,9 @@ pub struct PoincarePoint {
     pub maximum: bool,
 }
 
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a run ended (serialized in lowercase: `"end"`, `"divergent"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Stop {
     /// Reached the requested duration.
     End,

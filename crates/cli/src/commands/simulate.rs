@@ -4,11 +4,10 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use freeplay_core::response::{respond, ResponseOptions};
-use freeplay_core::simulate::{simulate_with_tangents, Integrator, Stop, TangentRequest};
+use freeplay_core::response::{lyapunov_spectrum, respond, ResponseOptions, RunSetup, RunSummary};
+use freeplay_core::simulate::Integrator;
 use freeplay_core::statespace::StateSpace;
 use freeplay_core::Airfoil;
-use serde_json::json;
 
 use crate::input::{read_model, InputError};
 
@@ -147,26 +146,14 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let response = respond(&airfoil, &ss, args.a0_ratio, &options)?;
     let spectrum = if args.lyapunov_spectrum {
-        let alpha0 = args.a0_ratio * response.reference;
-        let x0 = ss.initial_state(&airfoil, alpha0)?;
-        let sim_options = options.simulation_options(&ss, alpha0)?;
-        let (_, l) = simulate_with_tangents(
-            &ss,
-            &x0,
-            &sim_options,
-            TangentRequest::Spectrum,
-            args.transient,
-        )?;
-        l
+        lyapunov_spectrum(&airfoil, &ss, args.a0_ratio, &options)?
     } else {
         None
     };
     let sim = &response.simulation;
-    let stop = match sim.stop {
-        Stop::End => "end",
-        Stop::Divergent => "divergent",
-    };
-    let class = response.class.map(serde_json::to_value).transpose()?;
+    let stop = serde_json::to_value(sim.stop)?;
+    let stop = stop.as_str().unwrap_or_default();
+    let class = serde_json::to_string(&response.class)?;
     if let Some(path) = &args.output {
         use freeplay_sweep::dataset::keys::run as key;
         let metadata: Vec<(String, String)> = [
@@ -177,10 +164,7 @@ pub fn run(args: &Args) -> Result<()> {
             (key::TRANSIENT, args.transient.to_string()),
             (key::FULL_ORDER, args.full_order.to_string()),
             (key::STOP, stop.to_string()),
-            (
-                key::CLASS,
-                class.as_ref().map_or("null".into(), |c| c.to_string()),
-            ),
+            (key::CLASS, class.clone()),
             (key::MODEL, serde_json::to_string(&spec)?),
             (key::VERSION, env!("CARGO_PKG_VERSION").to_string()),
         ]
@@ -192,36 +176,15 @@ pub fn run(args: &Args) -> Result<()> {
             .map_err(|e| anyhow::anyhow!("--output: {e}"))?;
     }
     if args.json {
-        let out = json!({
-            "velocity": args.velocity,
-            "a0_ratio": args.a0_ratio,
-            "gap_rad": gap,
-            "final_time": sim.final_time,
-            "stop": stop,
-            "pitch_amplitude_ratio": response.pitch_amplitude_ratio,
-            "frequency_hz": response.frequency_hz,
-            "steps": sim.stats.steps,
-            "rejections": sim.stats.rejections,
-            "rhs_evaluations": sim.stats.rhs_evaluations,
-            "switches": sim.stats.switches,
-            "poincare": response.poincare,
-            "class": class,
-            "period": response.period,
-            "largest_lyapunov": response.classification.as_ref().and_then(|c| c.largest_lyapunov),
-            "lyapunov_source": response.lyapunov_source,
-            "integrator": Integrator::from(args.integrator).name(),
-            "lyapunov_spectrum": spectrum.as_ref().map(|l| json!({
-                "exponents": l.exponents,
-                "sum": l.exponents.iter().sum::<f64>(),
-                "mean_trace": l.mean_trace,
-                "measured_time": l.measured_time,
-            })),
-            "note": response.note,
-            "state_size": ss.size(),
-            "lag_roots": rfa.lag_roots,
-        });
-        println!("{}", serde_json::to_string(&out)?);
-        return Ok(());
+        let setup = RunSetup {
+            velocity: args.velocity,
+            a0_ratio: args.a0_ratio,
+            gap_rad: gap,
+            integrator: args.integrator.into(),
+            state_size: ss.size(),
+            lag_roots: rfa.lag_roots.clone(),
+        };
+        return crate::print_sorted_json(&RunSummary::new(setup, &response, spectrum.as_ref()));
     }
     println!(
         "U = {} m/s, α₀/s = {}: stop {stop} at t = {:.4} s; max|α|/s after {} s = {:.4}; frequency {}",
@@ -234,7 +197,11 @@ pub fn run(args: &Args) -> Result<()> {
     );
     println!(
         "class {} ({})",
-        class.map_or("none".to_string(), |c| c.to_string()),
+        if response.class.is_some() {
+            &class
+        } else {
+            "none"
+        },
         response.note
     );
     println!(
