@@ -5,12 +5,8 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use freeplay_core::continuation::{
-    df_lco, follow, follow_period_doubling, orbit_from_df, orbit_from_run, Branch,
-    ContinuationError, ContinuationOptions, DfLco,
-};
-use freeplay_core::response::ResponseOptions;
-use serde_json::json;
+pub use freeplay_core::continuation::Start;
+use freeplay_core::continuation::{df_lco, Branch, ContinuationError, ContinuationOptions};
 
 use super::flutter::airfoil;
 use crate::input::{read_model, InputError};
@@ -58,39 +54,11 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Where the branch starts.
-pub enum Start {
-    /// The orbit a time response settles on.
-    Run {
-        /// Airspeed, m/s.
-        velocity: f64,
-        /// α₀/s of the response.
-        a0_ratio: f64,
-    },
-    /// A describing-function LCO.
-    Df(DfLco),
-}
-
-impl Start {
-    fn velocity(&self) -> f64 {
-        match self {
-            Start::Run { velocity, .. } => *velocity,
-            Start::Df(df) => df.velocity,
-        }
-    }
-    fn option(&self) -> &'static str {
-        match self {
-            Start::Run { .. } => "--from-run",
-            Start::Df(_) => "--from-df",
-        }
-    }
-    fn describe(&self) -> serde_json::Value {
-        match self {
-            Start::Run { velocity, a0_ratio } => {
-                json!({"from_run": {"velocity": velocity, "a0_ratio": a0_ratio}})
-            }
-            Start::Df(df) => json!({"from_df": df}),
-        }
+/// The option a start comes from, for messages.
+fn option(start: &Start) -> &'static str {
+    match start {
+        Start::Run { .. } => "--from-run",
+        Start::Df(_) => "--from-df",
     }
 }
 
@@ -153,12 +121,7 @@ pub fn run(args: &Args) -> Result<()> {
         Some(text) => Some(pair("--speed-range", text, ':')?),
         None => None,
     };
-    let Family {
-        summary,
-        branch,
-        doubled,
-        written,
-    } = family(&Request {
+    let found = family(&Request {
         spec: &spec,
         airfoil: &airfoil,
         start,
@@ -168,33 +131,22 @@ pub fn run(args: &Args) -> Result<()> {
         output: args.output.as_deref(),
         branch: args.branch,
     })?;
-    let number_of = |i: usize| written.get(i).map_or(i as u32, |w| w.0);
+    let first = found.first_number();
     if args.json {
-        let mut points = rows(&branch, number_of(0));
-        let mut doubled_json = Vec::new();
-        for (i, (b, s, _)) in doubled.iter().enumerate() {
-            points.extend(rows(b, number_of(i + 1)));
-            let mut s = s.clone();
-            s["branch"] = json!(number_of(i + 1));
-            s["period_doubling_of"]["branch"] = json!(number_of(0));
-            doubled_json.push(s);
-        }
-        let mut out = summary;
-        out["points"] = json!(points);
-        out["period_doubled"] = json!(doubled_json);
-        out["output"] = json!(written.first().map(|w| w.1.display().to_string()));
-        println!("{}", serde_json::to_string(&out)?);
-        return Ok(());
+        let output = found.written.first().map(|w| w.1.display().to_string());
+        return crate::print_sorted_json(&found.family.report(first, output));
     }
-    print_table(&branch);
-    for (i, (b, _, born)) in doubled.iter().enumerate() {
+    let Family { family, written } = &found;
+    print_table(&family.branch);
+    for (i, d) in family.doubled.iter().enumerate() {
         println!(
-            "\nbranch {}: the period-doubled branch born at {born:.4} m/s",
-            number_of(i + 1)
+            "\nbranch {}: the period-doubled branch born at {:.4} m/s",
+            freeplay_core::continuation::Family::number(first, i + 1),
+            d.born
         );
-        print_table(b);
+        print_table(&d.branch);
     }
-    for (number, path) in &written {
+    for (number, path) in written {
         println!("branch {number}: {}", path.display());
     }
     Ok(())
@@ -220,18 +172,27 @@ pub struct Request<'a> {
     pub branch: Option<u32>,
 }
 
-/// What a continuation found: the first branch with its summary (start, folds,
-/// bifurcations, lowest LCO speed, stops), the period-doubled branches (each with its
-/// summary and birth speed) and the files written (number, path).
+/// What a continuation found and wrote: the family (first branch, period-doubled
+/// branches, failed switches) and the files written (number, path).
 pub struct Family {
-    /// The first branch's summary (the JSON the command prints, without `points`).
-    pub summary: serde_json::Value,
-    /// The first branch.
-    pub branch: Branch,
-    /// The period-doubled branches: branch, summary, birth speed.
-    pub doubled: Vec<(Branch, serde_json::Value, f64)>,
-    /// The branch files written: number and path.
+    /// The family.
+    pub family: freeplay_core::continuation::Family,
+    /// The branch files written: number and path, the first branch's first.
     pub written: Vec<(u32, PathBuf)>,
+}
+
+impl Family {
+    /// The first branch's number: its file's, else 0.
+    pub fn first_number(&self) -> u32 {
+        self.written.first().map_or(0, |w| w.0)
+    }
+}
+
+impl std::ops::Deref for Family {
+    type Target = freeplay_core::continuation::Family;
+    fn deref(&self) -> &Self::Target {
+        &self.family
+    }
 }
 
 /// Continue the LCO family through the starting orbit of `request` both ways in airspeed
@@ -239,7 +200,9 @@ pub struct Family {
 pub fn family(request: &Request<'_>) -> Result<Family> {
     let (spec, airfoil, start) = (request.spec, request.airfoil, &request.start);
     let u = start.velocity();
-    let speed_range = request.speed_range.unwrap_or((0.5 * u, 1.5 * u));
+    let speed_range = request
+        .speed_range
+        .unwrap_or_else(|| start.default_speed_range());
     let options = ContinuationOptions {
         speed_range,
         max_points: request.max_points,
@@ -256,91 +219,41 @@ pub fn family(request: &Request<'_>) -> Result<Family> {
     if !(speed_range.0..=speed_range.1).contains(&u) {
         return Err(InputError(format!(
             "{}: the start's {u} m/s lies outside --speed-range {}:{}",
-            start.option(),
+            option(start),
             speed_range.0,
             speed_range.1
         ))
         .into());
     }
     let rfa = airfoil.fit_rfa(airfoil.mach_at(u))?;
-    let orbit = match start {
-        Start::Run { velocity, a0_ratio } => orbit_from_run(
-            airfoil,
-            &rfa,
-            *velocity,
-            *a0_ratio,
-            &ResponseOptions::default(),
-        ),
-        Start::Df(df) => orbit_from_df(airfoil, &rfa, df),
-    }
-    .map_err(|e| start_error(start.option(), e))?;
-    let branch = follow(airfoil, &rfa, &orbit, &options)?;
-    let mut summary = json!({
-        "start": start.describe(),
-        "folds": branch.folds,
-        "bifurcations": branch.bifurcations,
-        "lowest_lco_speed": branch.lowest_speed(),
-        "stops": branch.stops,
-    });
-    // The doubled branches, each with where it was born and its own summary; a switch that
-    // finds no doubled orbit is reported, not fatal (the first branch stands).
-    let mut doubled = Vec::new();
-    if request.follow_period_doubling {
-        let mut failures = Vec::new();
-        for pd in &branch.period_doublings {
-            let born = json!({"velocity": pd.velocity, "period": pd.period()});
-            let doubled_branch = match follow_period_doubling(airfoil, &rfa, pd, &options) {
-                Ok(b) => b,
-                Err(e) => {
-                    failures.push(json!({"velocity": pd.velocity, "error": e.to_string()}));
-                    continue;
-                }
-            };
-            let doubled_summary = json!({
-                "period_doubling_of": born,
-                "folds": doubled_branch.folds,
-                "bifurcations": doubled_branch.bifurcations,
-                "lowest_lco_speed": doubled_branch.lowest_speed(),
-                "stops": doubled_branch.stops,
-            });
-            doubled.push((doubled_branch, doubled_summary, pd.velocity));
-        }
-        summary["period_doubling_switch_failures"] = json!(failures);
-    }
+    let orbit = start
+        .orbit(airfoil, &rfa)
+        .map_err(|e| start_error(option(start), e))?;
+    let family = freeplay_core::continuation::family(
+        airfoil,
+        &rfa,
+        *start,
+        &orbit,
+        &options,
+        request.follow_period_doubling,
+    )?;
     let mut written = Vec::new();
     if let Some(dir) = request.output {
-        let first = write(dir, request.branch, spec, &branch, &summary)?;
-        let mut number = first.0;
-        written.push(first);
-        for (b, s, _) in &doubled {
-            number += 1;
-            let mut s = s.clone();
-            s["period_doubling_of"]["branch"] = json!(written[0].0);
-            written.push(write(dir, Some(number), spec, b, &s)?);
+        written.push(write(
+            dir,
+            request.branch,
+            spec,
+            &family.branch,
+            &family.summary(),
+        )?);
+        let first = written[0].0;
+        for (i, d) in family.doubled.iter().enumerate() {
+            let number = freeplay_core::continuation::Family::number(first, i + 1);
+            let summary = family.doubled_summary(i, first);
+            written.push(write(dir, Some(number), spec, &d.branch, &summary)?);
         }
     }
-    Ok(Family {
-        summary,
-        branch,
-        doubled,
-        written,
-    })
-}
-
-/// The JSON rows of `branch` (without `multipliers`), numbered `number`.
-fn rows(branch: &Branch, number: u32) -> Vec<serde_json::Value> {
-    branch
-        .points
-        .iter()
-        .map(|p| {
-            let mut v = serde_json::to_value(p).expect("serialisable");
-            if let Some(o) = v.as_object_mut() {
-                o.remove("multipliers");
-                o.insert("branch".into(), json!(number));
-            }
-            v
-        })
-        .collect()
+    Ok(Family { family, written })
 }
 
 /// The human-readable table of `branch`, its bifurcations, lowest speed and stops.
@@ -392,7 +305,7 @@ fn write(
     number: Option<u32>,
     spec: &freeplay_core::ModelSpec,
     branch: &Branch,
-    summary: &serde_json::Value,
+    summary: &impl serde::Serialize,
 ) -> Result<(u32, PathBuf)> {
     use freeplay_sweep::dataset::{keys, next_branch, write_branch};
     let number = match number {
@@ -405,7 +318,10 @@ fn write(
             freeplay_sweep::VERSION.to_string(),
         ),
         (keys::MODEL.to_string(), serde_json::to_string(spec)?),
-        (keys::CONTINUATION.to_string(), summary.to_string()),
+        (
+            keys::CONTINUATION.to_string(),
+            serde_json::to_value(summary)?.to_string(),
+        ),
     ];
     let path = write_branch(dir, number, &branch.points, &metadata)
         .map_err(|e| anyhow::anyhow!("--output: {e}"))?;

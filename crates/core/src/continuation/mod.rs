@@ -67,6 +67,7 @@
 
 mod branch;
 mod doubling;
+mod family;
 mod grazing;
 mod orbit;
 mod start;
@@ -76,6 +77,10 @@ mod tests;
 
 pub use branch::{follow, Bifurcation, Branch, BranchPoint, ContinuationOptions, Fold};
 pub use doubling::{doubled, follow_period_doubling, lap_difference, period_doubled};
+pub use family::{
+    family, BranchFacts, DoubledBranch, DoubledBranchSummary, DoublingOrigin, Family, FamilyReport,
+    FirstBranchSummary, NumberedSummary, PointRow, Start, SwitchFailure,
+};
 pub use orbit::{correct, monodromy, multipliers, summarize, Orbit, OrbitSummary, Segment};
 pub use start::{df_lco, orbit_from_df, orbit_from_run, DfLco};
 

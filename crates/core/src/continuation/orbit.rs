@@ -50,7 +50,9 @@ pub struct OrbitSummary {
     pub min_alpha_ratio: f64,
     /// Regions in order, e.g. `U G L G` (the last segment joins the first).
     pub signature: String,
-    /// Floquet multipliers `[re, im]`, the trivial one (closest to 1) first.
+    /// Floquet multipliers `[re, im]`, the trivial one (closest to 1) first. Not
+    /// serialized: the JSON of a branch leaves them to its table (`DIR/branches/`).
+    #[serde(skip)]
     pub multipliers: Vec<[f64; 2]>,
     /// All non-trivial multipliers inside the unit circle.
     pub stable: bool,
