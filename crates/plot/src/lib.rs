@@ -3,11 +3,13 @@
 //!
 //! Rendered with plotters to PNG or SVG (chosen by the output file's extension) with a
 //! bundled font (DejaVu Sans, `assets/`), so no system font is needed. Library only: the
-//! data come from [`data`]'s readers or from the caller (frequency-domain results).
+//! data come from [`data`]'s readers or from the caller (frequency-domain results);
+//! [`summary`] gives the numbers each figure shows.
 
 pub mod data;
 mod figure;
 pub mod selection;
+pub mod summary;
 
 pub use selection::{MapView, Panel};
 
@@ -78,7 +80,7 @@ pub const STACKED_SIZE: Size = (1200, 1000);
 
 /// What was rendered: size and a summary of the colours, for checks that a figure is not
 /// blank.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Rendered {
     /// Width, px.
     pub width: u32,

@@ -5,10 +5,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use freeplay_core::flutter::{divergence, vg, AeroTable, FlutterSystem, Order, VgOptions};
-use freeplay_core::map_summary::{summarize_map, MapSample};
 use freeplay_core::{Airfoil, ModelSpec};
+use freeplay_plot::summary::{self, Contents, FigureSummary};
 use freeplay_plot::{data, PlotError, Rendered};
-use serde_json::{json, Value};
 
 use super::flutter::{airfoil, model_error, OrderArg};
 use crate::input::{read_model, InputError};
@@ -181,16 +180,9 @@ fn out_path(out: &OutArgs, default: PathBuf) -> Result<PathBuf> {
     Ok(path)
 }
 
-fn finish(out: &OutArgs, path: &Path, rendered: &Rendered, mut summary: Value) -> Result<()> {
+fn finish(out: &OutArgs, path: &Path, rendered: Rendered, contents: Contents) -> Result<()> {
     if out.json {
-        summary["out"] = json!(path.display().to_string());
-        summary["image"] = json!({
-            "width": rendered.width,
-            "height": rendered.height,
-            "colours": rendered.colours,
-            "ink": rendered.ink,
-        });
-        println!("{}", serde_json::to_string(&summary)?);
+        crate::print_sorted_json(&FigureSummary::new(contents, path, rendered))?;
     } else {
         println!("{}", path.display());
     }
@@ -263,32 +255,11 @@ fn map(args: &MapArgs) -> Result<()> {
             .collect::<Result<_, _>>()
             .map_err(plot_error)?,
     };
-    let selected = d.select(&view).map_err(plot_error)?;
-    let panels: Vec<Value> = selected
-        .iter()
-        .map(|p| json!({"caption": p.caption, "points": p.points.len()}))
-        .collect();
+    // Of the points drawn: per α₀/s the speed range of each class and the lowest divergent
+    // speed (Fig. 11).
+    let shown = summary::map(&d, &view).map_err(plot_error)?;
     let rendered = freeplay_plot::map_view(&d, &view, &path).map_err(plot_error)?;
-    // Per α₀/s: the speed range of each class and the lowest divergent speed (Fig. 11), of
-    // the points drawn.
-    let samples: Vec<MapSample> = selected
-        .iter()
-        .flat_map(|p| p.points.iter().map(|&(_, _, point)| point))
-        .map(|p| MapSample {
-            velocity: p.velocity,
-            a0_ratio: p.a0_ratio,
-            class: p.class.map(|c| c.name()),
-        })
-        .collect();
-    let summary = summarize_map(&samples);
-    finish(
-        &args.out,
-        &path,
-        &rendered,
-        json!({"figure": "map", "title": d.title, "points": samples.len(),
-               "x": view.x, "y": view.y, "axes": d.axis_names(), "panels": panels,
-               "counts": summary.counts, "flutter_speed": d.flutter_speed, "by_a0": summary.by_a0}),
-    )
+    finish(&args.out, &path, rendered, Contents::Map(shown))
 }
 
 fn bifurcation(args: &DatasetArgs) -> Result<()> {
@@ -302,16 +273,8 @@ fn bifurcation(args: &DatasetArgs) -> Result<()> {
     )?;
     d.branches = read_branches(args.branches.as_deref())?;
     let rendered = freeplay_plot::bifurcation(&d, &path).map_err(plot_error)?;
-    let speeds: std::collections::BTreeSet<u64> =
-        d.points.iter().map(|p| p.velocity.to_bits()).collect();
-    finish(
-        &args.out,
-        &path,
-        &rendered,
-        json!({"figure": "bifurcation", "title": d.title, "points": d.points.len(),
-               "speeds": speeds.len(), "flutter_speed": d.flutter_speed,
-               "branches": branches_summary(&d.branches)}),
-    )
+    let shown = Contents::Bifurcation(summary::bifurcation(&d));
+    finish(&args.out, &path, rendered, shown)
 }
 
 /// The branches of `--branches CONT_DIR` (none without it).
@@ -321,24 +284,6 @@ fn read_branches(dir: Option<&Path>) -> Result<Vec<data::ContinuedBranch>> {
             .map_err(|e| InputError(format!("--branches: {}", plot_error(e))).into()),
         None => Ok(Vec::new()),
     }
-}
-
-/// What `--json` reports of the drawn branches: points, stable points, speed range, marks.
-fn branches_summary(branches: &[data::ContinuedBranch]) -> Value {
-    json!(branches
-        .iter()
-        .map(|b| {
-            let speeds = b.points.iter().map(|p| p.velocity);
-            json!({"branch": b.branch, "points": b.points.len(),
-                   "stable_points": b.points.iter().filter(|p| p.stable).count(),
-                   "speed_range": [speeds.clone().fold(f64::INFINITY, f64::min),
-                                   speeds.fold(f64::NEG_INFINITY, f64::max)],
-                   "bifurcations": b.marks.iter().map(|m| json!({"kind": m.kind,
-                       "velocity": m.velocity,
-                       "pitch_amplitude_ratio": m.pitch_amplitude_ratio}))
-                       .collect::<Vec<_>>()})
-        })
-        .collect::<Vec<_>>())
 }
 
 fn run_figure(args: &RunArgs) -> Result<()> {
@@ -351,18 +296,7 @@ fn run_figure(args: &RunArgs) -> Result<()> {
         d.transient = t;
     }
     let rendered = freeplay_plot::run(&d, &path).map_err(plot_error)?;
-    let s = data::spectrum(&d.t, &d.alpha, d.transient);
-    let peak = s
-        .iter()
-        .copied()
-        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
-    finish(
-        &args.out,
-        &path,
-        &rendered,
-        json!({"figure": "run", "samples": d.t.len(), "transient": d.transient,
-               "alpha_peak_hz": (peak.1 > 0.0).then_some(peak.0)}),
-    )
+    finish(&args.out, &path, rendered, Contents::Run(summary::run(&d)))
 }
 
 fn vg_figure(args: &VgArgs) -> Result<()> {
@@ -390,14 +324,7 @@ fn vg_figure(args: &VgArgs) -> Result<()> {
         title: format!("V-g and V-f: {}", file_name(&args.model)),
     };
     let rendered = freeplay_plot::vg(&d, &path).map_err(plot_error)?;
-    finish(
-        &args.out,
-        &path,
-        &rendered,
-        json!({"figure": "vg", "flutter_speed": r.flutter.map(|f| f.speed),
-               "flutter_frequency_hz": r.flutter.map(|f| f.frequency_hz),
-               "divergence_speed": div.map(|d| d.speed), "branches": d.curves.len()}),
-    )
+    finish(&args.out, &path, rendered, Contents::Vg(summary::vg(&d)))
 }
 
 fn lco_figure(args: &LcoArgs) -> Result<()> {
@@ -432,16 +359,5 @@ fn lco_figure(args: &LcoArgs) -> Result<()> {
         ),
     };
     let rendered = freeplay_plot::lco(&d, &path).map_err(plot_error)?;
-    finish(
-        &args.out,
-        &path,
-        &rendered,
-        json!({"figure": "lco",
-               "minimum": minimum.map(|(a, u)| json!({"amplitude_ratio": a, "speed": u})),
-               "linear_flutter_speed": d.linear_flutter_speed,
-               "branches": branches_summary(&d.branches),
-               "points": d.points.iter().map(|p| json!({
-                   "amplitude_ratio": p.amplitude_ratio, "speed": p.speed,
-                   "frequency_hz": p.frequency_hz, "stable": p.stable})).collect::<Vec<_>>()}),
-    )
+    finish(&args.out, &path, rendered, Contents::Lco(summary::lco(&d)))
 }
