@@ -11,7 +11,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use freeplay_classify::{classify, Classification, ClassifyError, ClassifyOptions, ResponseInput};
-use serde_json::json;
 
 use crate::input::InputError;
 
@@ -254,6 +253,30 @@ fn summary(args: &Args, s: &Series, transient: f64, analysed: usize, c: &Classif
     )
 }
 
+/// What `--json` prints: the classification and which part of which file it is of.
+#[derive(serde::Serialize)]
+struct Report<'a> {
+    /// The classification.
+    #[serde(flatten)]
+    classification: &'a Classification,
+    /// The CSV file.
+    input: String,
+    /// The signal column.
+    column: &'a str,
+    /// The time column.
+    time_column: &'a str,
+    /// End of the transient, in the time column's units.
+    transient: f64,
+    /// Data rows of the file.
+    rows: usize,
+    /// Rows classified (t ≥ transient).
+    rows_analysed: usize,
+    /// First time.
+    t_start: f64,
+    /// Last time.
+    t_end: f64,
+}
+
 /// Signals with max |y| above this are scaled by a power of two before classifying.
 const SCALE_ABOVE: f64 = 1e100;
 
@@ -329,23 +352,17 @@ pub fn run(args: &Args) -> Result<()> {
         c.mean *= scale;
     }
     if args.json {
-        let mut v = serde_json::to_value(&c)?;
-        if let Some(obj) = v.as_object_mut() {
-            let extra = json!({
-                "input": args.input.display().to_string(),
-                "column": args.column,
-                "time_column": args.time_column,
-                "transient": transient,
-                "rows": n,
-                "rows_analysed": analysed,
-                "t_start": t0,
-                "t_end": t1,
-            });
-            if let Some(extra) = extra.as_object() {
-                obj.extend(extra.clone());
-            }
-        }
-        println!("{}", serde_json::to_string(&v)?);
+        crate::print_sorted_json(&Report {
+            classification: &c,
+            input: args.input.display().to_string(),
+            column: &args.column,
+            time_column: &args.time_column,
+            transient,
+            rows: n,
+            rows_analysed: analysed,
+            t_start: t0,
+            t_end: t1,
+        })?;
     } else {
         println!("{}", summary(args, &series, transient, analysed, &c));
     }
