@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 pub use freeplay_core::continuation::Start;
-use freeplay_core::continuation::{df_lco, Branch, ContinuationError, ContinuationOptions};
+use freeplay_core::continuation::{df_lco, Branch, ContinuationError, ContinuationOptions, Family};
 
 use super::flutter::airfoil;
 use crate::input::{read_model, InputError};
@@ -136,12 +136,12 @@ pub fn run(args: &Args) -> Result<()> {
         let output = found.written.first().map(|w| w.1.display().to_string());
         return crate::print_sorted_json(&found.family.report(first, output));
     }
-    let Family { family, written } = &found;
+    let Continued { family, written } = &found;
     print_table(&family.branch);
     for (i, d) in family.doubled.iter().enumerate() {
         println!(
             "\nbranch {}: the period-doubled branch born at {:.4} m/s",
-            freeplay_core::continuation::Family::number(first, i + 1),
+            Family::number(first, i + 1),
             d.born
         );
         print_table(&d.branch);
@@ -174,22 +174,23 @@ pub struct Request<'a> {
 
 /// What a continuation found and wrote: the family (first branch, period-doubled
 /// branches, failed switches) and the files written (number, path).
-pub struct Family {
+pub struct Continued {
     /// The family.
-    pub family: freeplay_core::continuation::Family,
+    pub family: Family,
     /// The branch files written: number and path, the first branch's first.
     pub written: Vec<(u32, PathBuf)>,
 }
 
-impl Family {
+impl Continued {
     /// The first branch's number: its file's, else 0.
     pub fn first_number(&self) -> u32 {
         self.written.first().map_or(0, |w| w.0)
     }
 }
 
-impl std::ops::Deref for Family {
-    type Target = freeplay_core::continuation::Family;
+/// The family's fields (`found.branch`) read through what was continued.
+impl std::ops::Deref for Continued {
+    type Target = Family;
     fn deref(&self) -> &Self::Target {
         &self.family
     }
@@ -197,7 +198,7 @@ impl std::ops::Deref for Family {
 
 /// Continue the LCO family through the starting orbit of `request` both ways in airspeed
 /// (and onto its period-doubled branches if asked), writing the branches if asked.
-pub fn family(request: &Request<'_>) -> Result<Family> {
+pub fn family(request: &Request<'_>) -> Result<Continued> {
     let (spec, airfoil, start) = (request.spec, request.airfoil, &request.start);
     let u = start.velocity();
     let speed_range = request
@@ -248,12 +249,12 @@ pub fn family(request: &Request<'_>) -> Result<Family> {
         )?);
         let first = written[0].0;
         for (i, d) in family.doubled.iter().enumerate() {
-            let number = freeplay_core::continuation::Family::number(first, i + 1);
+            let number = Family::number(first, i + 1);
             let summary = family.doubled_summary(i, first);
             written.push(write(dir, Some(number), spec, &d.branch, &summary)?);
         }
     }
-    Ok(Family { family, written })
+    Ok(Continued { family, written })
 }
 
 /// The human-readable table of `branch`, its bifurcations, lowest speed and stops.
