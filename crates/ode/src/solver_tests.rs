@@ -2,7 +2,7 @@
 
 use core::f64::consts::PI;
 
-use nalgebra::{Matrix2, Matrix4, SVector, Vector2, Vector4};
+use nalgebra::{Matrix2, SVector, Vector2, Vector4};
 
 use crate::{
     integrate, BoundGuard, DeadBand, DenseStep, Direction, Event, EventDetector, Linear, Observer,
@@ -374,25 +374,7 @@ fn linear_system_adaptive_accuracy_against_matrix_exponential() {
     // solver's own RMS-scaled norm (1 = the tolerance scale): measured 0.048 after 252
     // steps (the PI controller keeps each local error well below 1, and they do not
     // accumulate to more); bound 0.15, 3× the measurement and still below the scale.
-    let (k11, k12, c) = (2.0, -1.0, 0.05);
-    let a = Matrix4::new(
-        0.0,
-        0.0,
-        1.0,
-        0.0, //
-        0.0,
-        0.0,
-        0.0,
-        1.0, //
-        -k11,
-        -k12,
-        -c * k11,
-        -c * k12, //
-        -k12,
-        -k11,
-        -c * k12,
-        -c * k11,
-    );
+    let a = crate::step::tests::a_matrix();
     let x0 = Vector4::new(1.0, 0.0, 0.0, 0.5);
     let sys = Smooth(move |_t: f64, x: &Vector4<f64>| a * x);
     let opts = Options::new(1e-10, 1e-12).unwrap();

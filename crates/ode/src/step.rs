@@ -176,12 +176,12 @@ impl<const N: usize> RkStep<N> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use nalgebra::{Matrix4, Vector2, Vector4};
 
     /// Damped 2-DOF oscillator: M = I, K = [[2,-1],[-1,2]], C = 0.05 K; ẋ = A x.
-    fn a_matrix() -> Matrix4<f64> {
+    pub(crate) fn a_matrix() -> Matrix4<f64> {
         let (k11, k12, c) = (2.0, -1.0, 0.05);
         Matrix4::new(
             0.0,

@@ -379,59 +379,27 @@ pub fn read_run(path: &Path) -> Result<(RunData, BTreeMap<String, String>), Plot
     Ok((run, kv))
 }
 
-/// One-sided amplitude spectrum of `y(t)` for `t ≥ t0`: the signal is resampled onto a
-/// uniform grid (linear interpolation, power-of-two length), its mean removed, a Hann
-/// window applied. Returns (frequency Hz, amplitude), without the DC bin.
+/// One-sided amplitude spectrum of `y(t)` for `t ≥ t0`: the classifier's spectrum
+/// ([`freeplay_classify::Spectrum`]: resampled onto a uniform grid, mean removed, Hann
+/// window) as amplitudes, `2|X_k|/Σw = 4|X_k|/n` for the window's `Σw = n/2`, so a
+/// sinusoid of amplitude `a` shows as a line of height `a`. Returns (frequency Hz,
+/// amplitude) without the DC bin; empty for fewer than 8 finite samples.
 pub fn spectrum(t: &[f64], y: &[f64], t0: f64) -> Vec<(f64, f64)> {
-    use rustfft::{num_complex::Complex, FftPlanner};
-    let pairs: Vec<(f64, f64)> = t
+    let (t, y): (Vec<f64>, Vec<f64>) = t
         .iter()
         .zip(y)
         .filter(|(t, y)| **t >= t0 && t.is_finite() && y.is_finite())
         .map(|(t, y)| (*t, *y))
-        .collect();
-    if pairs.len() < 8 {
+        .unzip();
+    let Ok(s) = freeplay_classify::Spectrum::new(&t, &y) else {
         return Vec::new();
-    }
-    let (ta, tb) = (pairs[0].0, pairs[pairs.len() - 1].0);
-    if tb <= ta {
-        return Vec::new();
-    }
-    let n = pairs.len().next_power_of_two().clamp(256, 1 << 16);
-    let dt = (tb - ta) / (n - 1) as f64;
-    let mut samples = Vec::with_capacity(n);
-    let mut j = 0;
-    for i in 0..n {
-        let ti = ta + i as f64 * dt;
-        while j + 2 < pairs.len() && pairs[j + 1].0 < ti {
-            j += 1;
-        }
-        let (t1, y1) = pairs[j];
-        let (t2, y2) = pairs[(j + 1).min(pairs.len() - 1)];
-        let v = if t2 > t1 {
-            y1 + (y2 - y1) * ((ti - t1) / (t2 - t1)).clamp(0.0, 1.0)
-        } else {
-            y1
-        };
-        samples.push(v);
-    }
-    let mean = samples.iter().sum::<f64>() / n as f64;
-    let mut buf: Vec<Complex<f64>> = samples
+    };
+    let n = t.len() as f64;
+    s.power
         .iter()
         .enumerate()
-        .map(|(i, v)| {
-            let w = 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / (n - 1) as f64).cos();
-            Complex::new((v - mean) * w, 0.0)
-        })
-        .collect();
-    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
-    let df = 1.0 / (n as f64 * dt);
-    // Amplitude of a sinusoid: 2|X|/Σw, Σw = n/2 for the Hann window.
-    buf.iter()
-        .take(n / 2)
-        .enumerate()
         .skip(1)
-        .map(|(k, c)| (k as f64 * df, 4.0 * c.norm() / n as f64))
+        .map(|(k, p)| (k as f64 * s.df, 4.0 * p.sqrt() / n))
         .collect()
 }
 
