@@ -188,14 +188,6 @@ impl Continued {
     }
 }
 
-/// The family's fields (`found.branch`) read through what was continued.
-impl std::ops::Deref for Continued {
-    type Target = Family;
-    fn deref(&self) -> &Self::Target {
-        &self.family
-    }
-}
-
 /// Continue the LCO family through the starting orbit of `request` both ways in airspeed
 /// (and onto its period-doubled branches if asked), writing the branches if asked.
 pub fn family(request: &Request<'_>) -> Result<Continued> {

@@ -305,10 +305,10 @@ fn continue_branches(sweep: &Sweep, out: &std::path::Path, quiet: bool) -> Resul
             .with_context(|| field.clone())?;
             branches += found.written.len();
             if !quiet {
-                let low = found.branch.lowest_speed();
+                let low = found.family.branch.lowest_speed();
                 eprintln!(
                     "continuation {field}: {} points{}, {} branch file(s)",
-                    found.branch.points.len(),
+                    found.family.branch.points.len(),
                     low.map_or(String::new(), |u| format!(", lowest LCO speed {u:.3} m/s")),
                     found.written.len()
                 );
