@@ -165,15 +165,18 @@ fn simulate_output_parquet() {
     let mut max_alpha: f64 = 0.0;
     for row in reader.get_row_iter(None).unwrap() {
         let row = row.unwrap();
-        let cols: Vec<f64> = row
-            .get_column_iter()
-            .map(|(_, f)| match f {
-                Field::Double(x) => *x,
-                other => panic!("{other:?}"),
-            })
-            .collect();
-        if cols[0] >= 1.0 {
-            max_alpha = max_alpha.max(cols[1].abs());
+        // By column name, as a user's reader would.
+        let column = |name: &str| {
+            row.get_column_iter()
+                .find(|(k, _)| k.as_str() == name)
+                .map(|(_, f)| match f {
+                    Field::Double(x) => *x,
+                    other => panic!("{name}: {other:?}"),
+                })
+                .unwrap_or_else(|| panic!("no column {name}"))
+        };
+        if column("t") >= 1.0 {
+            max_alpha = max_alpha.max(column("alpha").abs());
         }
     }
     let expected = v["pitch_amplitude_ratio"].as_f64().unwrap();
