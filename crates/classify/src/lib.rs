@@ -2,7 +2,7 @@
 //!
 //! The crate computes features of a sampled response after its transient — Poincaré
 //! section at ẏ = 0 ([`poincare`]), spectrum ([`spectrum`]), envelope growth
-//! ([`envelope`]), the 0–1 test for chaos ([`zero_one`]) and, for callers who can advance
+//! ([`envelope`](mod@envelope)), the 0–1 test for chaos ([`zero_one`]) and, for callers who can advance
 //! a companion trajectory, the largest Lyapunov exponent ([`lyapunov`]) — and combines them
 //! into a [`ResponseClass`] with an auditable [`Classification`] ([`classify()`]).
 //!

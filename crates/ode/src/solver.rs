@@ -118,7 +118,7 @@ where
 /// enter-and-leave within one step is not missed); at the first crossing `t*` (Brent, to
 /// ~2ε|t*|) the step is *redone* from its start with length `t* − t_n`, the region is
 /// switched by [`SwitchedSystem::next_region`] and the integration restarts (fresh first
-/// stage). See [`enter_region`] for the rule applied on the switching surface.
+/// stage). See `enter_region` (in `switching.rs`) for the rule applied on the switching surface.
 ///
 /// Observers see every accepted region-pure step; a [`BoundGuard`](crate::BoundGuard) stops
 /// the run with [`StopReason::Bound`] at the located bound time (the final state is then

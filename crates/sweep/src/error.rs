@@ -41,6 +41,14 @@ pub enum SweepError {
         /// What is wrong with it.
         problem: String,
     },
+    /// Bad input in a file (the sweep spec): the file and what is wrong in it, typed.
+    #[error("{}: {source}", file.display())]
+    InFile {
+        /// The file.
+        file: std::path::PathBuf,
+        /// What is wrong in it ([`SweepError::Field`] or [`SweepError::Input`]).
+        source: Box<SweepError>,
+    },
     /// Another process holds the lock of the shard being computed (exit code 4 in the CLI).
     #[error("{0}")]
     Busy(String),
@@ -65,9 +73,12 @@ impl SweepError {
 
     /// Whether this is bad input (exit code 2 in the CLI).
     pub fn is_input(&self) -> bool {
-        matches!(
-            self,
-            SweepError::Input(_) | SweepError::Field(_) | SweepError::Column { .. }
-        )
+        match self {
+            SweepError::InFile { source, .. } => source.is_input(),
+            other => matches!(
+                other,
+                SweepError::Input(_) | SweepError::Field(_) | SweepError::Column { .. }
+            ),
+        }
     }
 }

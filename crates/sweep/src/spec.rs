@@ -490,9 +490,10 @@ impl Sweep {
         })?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Sweep::from_json(&text, &base).map_err(|e| match e {
-            SweepError::Input(_) | SweepError::Field(_) => {
-                SweepError::Input(format!("{}: {e}", path.display()))
-            }
+            SweepError::Input(_) | SweepError::Field(_) => SweepError::InFile {
+                file: path.to_path_buf(),
+                source: Box::new(e),
+            },
             other => other,
         })
     }

@@ -25,7 +25,7 @@ pub struct Args {
     /// which then read it from the dataset's chunk files; with --compare, the dataset
     /// directory to compare with the baseline.
     pub spec: Option<PathBuf>,
-    /// Output directory (a Parquet dataset). Default: results/<name>/.
+    /// Output directory (a Parquet dataset). Default: results/NAME/ (NAME: the spec's name).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Worker threads. Default: SLURM_CPUS_PER_TASK when set, else the number of cores.

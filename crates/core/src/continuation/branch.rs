@@ -638,7 +638,7 @@ fn refine_doubling(
 /// [`Branch::period_doublings`] for [`super::follow_period_doubling`]). Where a corrected
 /// point is no longer a true orbit of its signature (a segment vanished or an extremum
 /// crossed an edge: grazing), the contact is located, reported as a `grazing` point, and
-/// the branch goes on in the new signature ([`through_grazing`]). A direction ends at the
+/// the branch goes on in the new signature (`grazing.rs`). A direction ends at the
 /// speed range, after `max_points`, at a grazing with no freeplay orbit beyond, or when the
 /// step falls below `min_step`.
 pub fn follow(

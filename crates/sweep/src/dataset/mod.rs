@@ -48,7 +48,7 @@
 //! file without the column reads as `None`. The schema test in `tests/tests/sweep.rs`
 //! lists the columns a user sees and is updated with them (it is the published schema).
 //!
-//! The sweep engine's chunk writing, `--status` and the resume scan are in [`scan`] and
+//! The sweep engine's chunk writing, `--status` and the resume scan are in `dataset/scan.rs` and
 //! `crate::engine`; every file operation they do is one of this module's.
 
 mod bifurcation;

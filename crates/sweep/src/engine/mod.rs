@@ -1,6 +1,6 @@
 //! Running a sweep: what is already on disk (the dataset's resume scan), the points to
-//! compute ([`point`]), the work queue ([`schedule`]) and each finished chunk's part
-//! files ([`chunk`]).
+//! compute (`point.rs`), the work queue (`schedule.rs`) and each finished chunk's part
+//! files (`chunk.rs`).
 
 mod chunk;
 mod point;
