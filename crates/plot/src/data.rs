@@ -11,7 +11,7 @@
 //! core flutter API.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use freeplay_core::model::FreeplaySpec;
 use freeplay_sweep::dataset::{self, keys, Table};
@@ -176,12 +176,6 @@ pub struct ContinuedBranch {
     /// Bifurcations: the refined ones of the file's `freeplay.continuation` metadata, else
     /// the points whose `bifurcation` column is set.
     pub marks: Vec<BranchMark>,
-}
-
-/// The `part-*.parquet` files of `DIR/table/`, in order (temporary names skipped): the
-/// dataset module's listing.
-pub fn part_files(dir: &Path, table: &str) -> Result<Vec<PathBuf>, PlotError> {
-    dataset::part_files(dir, table).map_err(dataset_error)
 }
 
 /// A dataset problem as the plot's: unreadable files are I/O, the rest is data.

@@ -12,8 +12,9 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use crate::dataset::{class_name, MapRow, MapTable};
+use crate::dataset::{MapRow, MapTable};
 use crate::error::SweepError;
+use freeplay_classify::ResponseClass;
 
 /// Settings of [`compare_maps`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -212,7 +213,10 @@ pub fn compare_maps(
             out.status_changes += 1;
         }
         if a.class != b.class {
-            change.class = Some((a.class.map(class_name), b.class.map(class_name)));
+            change.class = Some((
+                a.class.map(ResponseClass::name),
+                b.class.map(ResponseClass::name),
+            ));
             out.class_changes += 1;
         }
         if a.period != b.period {
@@ -248,7 +252,6 @@ pub fn compare_maps(
 mod tests {
     use super::*;
     use crate::dataset::Status;
-    use freeplay_classify::ResponseClass;
 
     fn row(u: f64, a: f64, class: ResponseClass, amp: f64) -> MapRow {
         MapRow {

@@ -50,8 +50,8 @@ pub mod status;
 
 pub use compare::{compare_maps, CompareOptions, Comparison, PointChange};
 pub use dataset::{
-    class_name, read_bifurcation, read_map, BifurcationRow, BifurcationTable, Counts, FailedPoint,
-    MapRow, MapTable, Status, Table,
+    read_bifurcation, read_map, BifurcationRow, BifurcationTable, Counts, FailedPoint, MapRow,
+    MapTable, Status, Table,
 };
 pub use engine::{run, Observer, RunOptions, Silent, StartInfo, Summary};
 pub use error::SweepError;

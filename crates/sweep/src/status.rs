@@ -10,7 +10,9 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 use crate::dataset::scan::{scan, tables, write_success, Existing};
-use crate::dataset::{keys, part_path, read_failed, read_footer, Counts, FailedPoint};
+use crate::dataset::{
+    keys, part_path, read_failed, read_footer, Counts, FailedPoint, MapRow, Record,
+};
 use crate::error::SweepError;
 use crate::plan::chunks;
 use crate::spec::Sweep;
@@ -188,9 +190,9 @@ pub fn finalize(out: &Path, sweep: &Sweep) -> Result<DatasetStatus, SweepError> 
 /// Errors: [`SweepError::Input`] when `out` has no readable chunk, or when the stored spec
 /// no longer resolves to the stored fingerprint (written by another version).
 pub fn sweep_of_dataset(out: &Path) -> Result<Sweep, SweepError> {
-    let parts = crate::dataset::part_numbers(out, "map")?;
+    let parts = crate::dataset::part_numbers(out, MapRow::TABLE)?;
     for n in parts {
-        let path = part_path(out, "map", n);
+        let path = part_path(out, MapRow::TABLE, n);
         let Ok((kv, _)) = read_footer(&path) else {
             continue;
         };
@@ -350,7 +352,7 @@ mod tests {
         let (kv, rows) = crate::dataset::read_footer(&path).unwrap();
         assert_eq!(rows, 2);
         let metadata: Vec<(String, String)> = kv.into_iter().collect();
-        let row = crate::dataset::MapRow {
+        let row = MapRow {
             velocity: 100.0,
             a0_ratio: 1.0,
             parameters: Vec::new(),

@@ -257,11 +257,12 @@ pub fn run(args: &Args) -> Result<()> {
 /// all of them or none. A dataset that already holds branches keeps them.
 fn continue_branches(sweep: &Sweep, out: &std::path::Path, quiet: bool) -> Result<()> {
     use super::continuation::{family, Request, Start};
+    use freeplay_sweep::dataset::{BranchRow, Record};
     let Some(c) = &sweep.spec.continuation else {
         return Ok(());
     };
-    let target = out.join("branches");
-    if freeplay_sweep::dataset::part_files(out, "branches").is_ok() {
+    let target = out.join(BranchRow::TABLE);
+    if freeplay_sweep::dataset::part_files(out, BranchRow::TABLE).is_ok() {
         if !quiet {
             eprintln!(
                 "continuation: {} already holds branches; kept",
@@ -319,7 +320,7 @@ fn continue_branches(sweep: &Sweep, out: &std::path::Path, quiet: bool) -> Resul
             std::fs::remove_dir(&target)
                 .with_context(|| format!("removing the empty {}", target.display()))?;
         }
-        std::fs::rename(tmp.join("branches"), &target)
+        std::fs::rename(tmp.join(BranchRow::TABLE), &target)
             .with_context(|| format!("moving the branches to {}", target.display()))?;
         Ok(branches)
     })();

@@ -26,23 +26,17 @@ impl Record for BifurcationRow {
     const TABLE: &'static str = "bifurcation";
 
     fn columns(shape: &Shape) -> Vec<Column<BifurcationRow>> {
-        use ColumnType::{Double, Utf8};
+        use ColumnType::Utf8;
         let mut columns = vec![
-            Column::required("velocity", Double, |r: &BifurcationRow| {
-                Value::Double(Some(r.velocity))
-            }),
-            Column::required("a0_ratio", Double, |r: &BifurcationRow| {
-                Value::Double(Some(r.a0_ratio))
-            }),
+            Column::double("velocity", |r: &BifurcationRow| r.velocity),
+            Column::double("a0_ratio", |r: &BifurcationRow| r.a0_ratio),
         ];
         columns.extend(axis_columns(shape, |r: &BifurcationRow| &r.parameters));
         columns.extend([
             Column::required("branch", Utf8, |r: &BifurcationRow| {
                 Value::Utf8(Some(r.branch.as_str().into()))
             }),
-            Column::required("alpha_ratio", Double, |r: &BifurcationRow| {
-                Value::Double(Some(r.alpha_ratio))
-            }),
+            Column::double("alpha_ratio", |r: &BifurcationRow| r.alpha_ratio),
         ]);
         columns
     }

@@ -45,11 +45,9 @@ impl Record for BranchRow {
     const TABLE: &'static str = "branches";
 
     fn columns(_: &Shape) -> Vec<Column<BranchRow>> {
-        use ColumnType::{Boolean, Double, DoubleList, Int64, PairList, Utf8};
+        use ColumnType::{Boolean, DoubleList, Int64, PairList, Utf8};
         let f = |name: &str, g: fn(&OrbitSummary) -> f64| {
-            Column::required(name, Double, move |r: &BranchRow| {
-                Value::Double(Some(g(&r.summary)))
-            })
+            Column::double(name, move |r: &BranchRow| g(&r.summary))
         };
         vec![
             Column::required("branch", Int64, |r: &BranchRow| {

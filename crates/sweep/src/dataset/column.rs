@@ -78,6 +78,16 @@ impl<R> Column<R> {
         }
     }
 
+    /// A `REQUIRED DOUBLE` column: the most common kind.
+    pub fn double(
+        name: impl Into<String>,
+        get: impl Fn(&R) -> f64 + Send + Sync + 'static,
+    ) -> Column<R> {
+        Column::required(name, ColumnType::Double, move |r: &R| {
+            Value::Double(Some(get(r)))
+        })
+    }
+
     /// An `OPTIONAL` (nullable) column.
     pub fn optional(
         name: impl Into<String>,
@@ -147,6 +157,11 @@ impl Fields<'_> {
         }
     }
 
+    /// A value that must be there: `None` (null or absent) is an error naming `name`.
+    fn present<T>(&self, name: &str, value: Option<T>) -> Result<T, SweepError> {
+        value.ok_or_else(|| self.bad(name, "missing or null"))
+    }
+
     /// A `DOUBLE` column (`None`: null or absent).
     pub fn f64(&self, name: &str) -> Result<Option<f64>, SweepError> {
         match self.get(name) {
@@ -158,8 +173,7 @@ impl Fields<'_> {
 
     /// A `DOUBLE` column that must be there.
     pub fn required_f64(&self, name: &str) -> Result<f64, SweepError> {
-        self.f64(name)?
-            .ok_or_else(|| self.bad(name, "missing or null"))
+        self.present(name, self.f64(name)?)
     }
 
     /// An `INT32` or `INT64` column.
@@ -174,8 +188,7 @@ impl Fields<'_> {
 
     /// An integer column that must be there.
     pub fn required_i64(&self, name: &str) -> Result<i64, SweepError> {
-        self.i64(name)?
-            .ok_or_else(|| self.bad(name, "missing or null"))
+        self.present(name, self.i64(name)?)
     }
 
     /// An `INT32` column (an `INT64` value in its range is accepted).
@@ -196,15 +209,14 @@ impl Fields<'_> {
 
     /// A `STRING` column that must be there.
     pub fn required_str(&self, name: &str) -> Result<String, SweepError> {
-        self.str(name)?
-            .ok_or_else(|| self.bad(name, "missing or null"))
+        self.present(name, self.str(name)?)
     }
 
     /// A `BOOLEAN` column that must be there.
     pub fn required_bool(&self, name: &str) -> Result<bool, SweepError> {
         match self.get(name) {
             Some(Field::Bool(b)) => Ok(*b),
-            None => Err(self.bad(name, "missing or null")),
+            None => self.present(name, None),
             Some(_) => Err(self.bad(name, "not a BOOLEAN")),
         }
     }

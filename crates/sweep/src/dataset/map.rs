@@ -29,11 +29,6 @@ impl Status {
     }
 }
 
-/// The lowercase class name (`"damped"`, `"lco"`, ...): [`ResponseClass::name`].
-pub fn class_name(class: ResponseClass) -> &'static str {
-    class.name()
-}
-
 /// One grid point of `DIR/map/`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapRow {
@@ -104,12 +99,8 @@ impl Record for MapRow {
     fn columns(shape: &Shape) -> Vec<Column<MapRow>> {
         use ColumnType::{Double, Int32, Int64, Utf8};
         let mut columns = vec![
-            Column::required("velocity", Double, |r: &MapRow| {
-                Value::Double(Some(r.velocity))
-            }),
-            Column::required("a0_ratio", Double, |r: &MapRow| {
-                Value::Double(Some(r.a0_ratio))
-            }),
+            Column::double("velocity", |r: &MapRow| r.velocity),
+            Column::double("a0_ratio", |r: &MapRow| r.a0_ratio),
         ];
         columns.extend(axis_columns(shape, |r: &MapRow| &r.parameters));
         if shape.with_branch {
@@ -138,9 +129,7 @@ impl Record for MapRow {
             Column::optional("steps", Int64, |r: &MapRow| Value::Int64(r.steps)),
             Column::optional("switches", Int64, |r: &MapRow| Value::Int64(r.switches)),
             Column::optional("note", Utf8, |r: &MapRow| Value::Utf8(r.note.clone())),
-            Column::required("elapsed_s", Double, |r: &MapRow| {
-                Value::Double(Some(r.elapsed_s))
-            }),
+            Column::double("elapsed_s", |r: &MapRow| r.elapsed_s),
         ]);
         columns
     }

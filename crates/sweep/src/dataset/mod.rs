@@ -65,7 +65,7 @@ pub use bifurcation::BifurcationRow;
 pub use branches::{next_branch, write_branch, BranchRow};
 pub use column::{Column, ColumnType, Fields, Getter, Value};
 pub use file::{is_stale_temp, process_alive, read_footer, sync_dir, temp_pid, write_atomic};
-pub use map::{class_name, read_failed, Counts, FailedPoint, MapRow, Status};
+pub use map::{read_failed, Counts, FailedPoint, MapRow, Status};
 pub use run::{read_run, write_run, RunSample};
 pub use table::{
     axes_of, part_files, part_number, part_numbers, part_path, read_file, read_table,

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use super::column::{Column, ColumnType, Fields, Value};
+use super::column::{Column, Fields};
 use super::table::{read_file, write_file, Record, Shape, Table};
 use crate::error::SweepError;
 
@@ -15,18 +15,13 @@ impl Record for RunSample {
     const TABLE: &'static str = "run";
 
     fn columns(_: &Shape) -> Vec<Column<RunSample>> {
-        let f = |name: &str, g: fn(&RunSample) -> f64| {
-            Column::required(name, ColumnType::Double, move |r: &RunSample| {
-                Value::Double(Some(g(r)))
-            })
-        };
         vec![
-            f("t", |s| s.t),
-            f("alpha", |s| s.alpha),
-            f("alpha_dot", |s| s.alpha_dot),
-            f("h", |s| s.h),
-            f("h_dot", |s| s.h_dot),
-            f("w_le", |s| s.w_le),
+            Column::double("t", |s: &RunSample| s.t),
+            Column::double("alpha", |s: &RunSample| s.alpha),
+            Column::double("alpha_dot", |s: &RunSample| s.alpha_dot),
+            Column::double("h", |s: &RunSample| s.h),
+            Column::double("h_dot", |s: &RunSample| s.h_dot),
+            Column::double("w_le", |s: &RunSample| s.w_le),
         ]
     }
 

@@ -5,10 +5,11 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use super::bifurcation::BifurcationRow;
 use super::file::{is_stale_temp, read_footer, write_atomic};
 use super::keys;
-use super::map::Counts;
-use super::table::{part_number, temp_part_number};
+use super::map::{Counts, MapRow};
+use super::table::{part_number, temp_part_number, Record};
 use crate::error::SweepError;
 use crate::plan::{Chunk, Shard};
 use crate::spec::{Kind, Sweep};
@@ -22,9 +23,9 @@ pub(crate) enum Existing {
 /// The tables of a sweep's dataset, the map table first.
 pub(crate) fn tables(sweep: &Sweep) -> &'static [&'static str] {
     if sweep.spec.kind == Kind::Bifurcation {
-        &["map", "bifurcation"]
+        &[MapRow::TABLE, BifurcationRow::TABLE]
     } else {
-        &["map"]
+        &[MapRow::TABLE]
     }
 }
 
@@ -78,10 +79,10 @@ pub(crate) fn scan(
                 let points = all[n].points() as i64;
                 let state = match counts {
                     None => Existing::Damaged("no counts in its metadata".into()),
-                    Some(_) if table == "map" && rows != points => Existing::Damaged(format!(
-                        "{rows} rows in its row groups, the chunk has {points} points"
-                    )),
-                    Some(c) if table == "map" && c.total() as i64 != rows => {
+                    Some(_) if table == MapRow::TABLE && rows != points => Existing::Damaged(
+                        format!("{rows} rows in its row groups, the chunk has {points} points"),
+                    ),
+                    Some(c) if table == MapRow::TABLE && c.total() as i64 != rows => {
                         Existing::Damaged(format!(
                             "its metadata counts {} rows, its row groups hold {rows}",
                             c.total()
