@@ -285,13 +285,23 @@ where
 {
     let x0 = px - xd;
     let yb = (py - ym) / e;
-    let p = |j: usize| sample(j, x0, e * (yb - XI[j]).abs());
+    line_integral(&moments(yb), e, ctx, |j| {
+        sample(j, x0, e * (yb - XI[j]).abs())
+    })
+}
+
+/// The line integral of [`increment_integral`] from the line's moments `q` (of
+/// [`moments`] at `ȳ/e`) and its numerator samples `p(j)` at the points of [`XI`].
+#[inline]
+fn line_integral<P>(q: &[f64; 5], e: f64, ctx: &Ctx, p: P) -> Complex64
+where
+    P: Fn(usize) -> Complex64,
+{
     let f0 = p(0);
     let fm1 = p(1);
     let fp1 = p(2);
     let e1 = 0.5 * (fp1 + fm1);
     let o1 = 0.5 * (fp1 - fm1);
-    let q = moments(yb);
     let c = match ctx.kernel {
         KernelApproximation::Parabolic => [
             f0,
@@ -332,11 +342,7 @@ where
     let xd = s.x_doublet();
     let mut d = Complex64::new(0.0, 0.0);
     if ctx.incremental {
-        let mut w0 = horseshoe_upwash(px, py, xd, s.y1, s.y2, ctx.beta);
-        if symmetry {
-            w0 += horseshoe_upwash(px, py, xd, -s.y2, -s.y1, ctx.beta);
-        }
-        d.re = 0.5 * s.chord * w0;
+        d.re = steady_part(r, s, symmetry, ctx);
     }
     if needs_kernel(ctx) {
         let e = s.semiwidth();
@@ -349,6 +355,69 @@ where
         d -= inc * (s.chord / (8.0 * PI));
     }
     d
+}
+
+/// The steady horseshoe part `Δx/2 · w0` of the influence of `s` (and its image if
+/// `symmetry`) at the collocation point of `r`.
+#[inline]
+fn steady_part(r: &Panel, s: &Panel, symmetry: bool, ctx: &Ctx) -> f64 {
+    let (px, py) = (r.x_colloc(), r.y_mid());
+    let xd = s.x_doublet();
+    let mut w0 = horseshoe_upwash(px, py, xd, s.y1, s.y2, ctx.beta);
+    if symmetry {
+        w0 += horseshoe_upwash(px, py, xd, -s.y2, -s.y1, ctx.beta);
+    }
+    0.5 * s.chord * w0
+}
+
+/// [`entry`] `idx` (column-major) from what does not depend on `k`: its steady part
+/// `steady` (with [`SteadyPart::VortexLattice`]) and its lines' `moments` (own, then the
+/// image's), with `sample(u)` the numerator at its `u`-th use. The same operations on the
+/// same values as [`entry`]: the same bits.
+#[inline]
+fn cached_entry<S>(
+    s: &Panel,
+    symmetry: bool,
+    ctx: &Ctx,
+    steady: f64,
+    moments: &[[f64; 5]],
+    sample: &S,
+) -> Complex64
+where
+    S: Fn(usize) -> Complex64,
+{
+    let mut d = Complex64::new(0.0, 0.0);
+    if ctx.incremental {
+        d.re = steady;
+    }
+    if needs_kernel(ctx) {
+        let e = s.semiwidth();
+        let mut inc = line_integral(&moments[0], e, ctx, sample);
+        if symmetry {
+            let points = sample_points(ctx.kernel);
+            inc += line_integral(&moments[1], e, ctx, |j| sample(points + j));
+        }
+        d -= inc * (s.chord / (8.0 * PI));
+    }
+    d
+}
+
+/// Every line's moments of the assembly, entry by entry in column-major order (the
+/// sending box's own line, then its image if `symmetry`), as [`increment_integral`]
+/// computes them.
+fn lattice_moments(panels: &[Panel], symmetry: bool) -> Vec<[f64; 5]> {
+    let n = panels.len();
+    (0..n * n)
+        .into_par_iter()
+        .flat_map_iter(|idx| {
+            let (r, s) = (&panels[idx % n], &panels[idx / n]);
+            let py = r.y_mid();
+            let e = s.semiwidth();
+            let own = moments((py - s.y_mid()) / e);
+            let image = symmetry.then(|| moments((py - -s.y_mid()) / e));
+            std::iter::once(own).chain(image)
+        })
+        .collect()
 }
 
 /// Whether the kernel integral enters (an oscillatory increment, or the kernel form).
@@ -397,7 +466,11 @@ where
 ///
 /// The kernel numerator is evaluated once per distinct argument (bit for bit) and reused
 /// across the box pairs that share it (a plan built once per lattice, up to `2²²` sample
-/// uses; larger lattices evaluate every use): the result has the same bits as [`influence_matrix_direct`].
+/// uses; larger lattices evaluate every use). What does not depend on `k` is kept with
+/// the plan: every doublet line's moments (geometry only) and the steady horseshoe part
+/// of every entry (per Mach number), so an evaluation at a new `k` computes the numerator
+/// samples, their polynomial coefficients and one dot product per line. The result has the
+/// same bits as [`influence_matrix_direct`].
 pub fn influence_matrix(
     lattice: &Lattice,
     opts: &DlmOptions,
@@ -408,19 +481,46 @@ pub fn influence_matrix(
     let images = if opts.symmetry { 2 } else { 1 };
     let points = sample_points(opts.kernel);
     let uses = n.saturating_mul(n).saturating_mul(images * points);
-    if !needs_kernel(&ctx) || uses > MAX_MEMO_USES {
+    if uses > MAX_MEMO_USES {
         return Ok(assemble(panels, opts.symmetry, &ctx, &|_, _, x0, r| {
             numerator(x0, r, &ctx)
         }));
     }
     let plan = plan_for(panels, opts.symmetry, points, || {
-        SamplePlan::new(lattice_arguments(panels, opts.symmetry, points))
+        SamplePlan::new(
+            lattice_arguments(panels, opts.symmetry, points),
+            lattice_moments(panels, opts.symmetry),
+        )
     });
-    let values = plan.evaluate(|x0, r| numerator(x0, r, &ctx));
+    let steady = ctx.incremental.then(|| {
+        plan.steady(ctx.beta.to_bits(), || {
+            (0..n * n)
+                .into_par_iter()
+                .map(|idx| steady_part(&panels[idx % n], &panels[idx / n], opts.symmetry, &ctx))
+                .collect()
+        })
+    });
+    let values = if needs_kernel(&ctx) {
+        plan.evaluate(|x0, r| numerator(x0, r, &ctx))
+    } else {
+        Vec::new()
+    };
     let per_entry = images * points;
-    Ok(assemble(panels, opts.symmetry, &ctx, &|idx, u, _, _| {
-        values[plan.index[idx * per_entry + u] as usize]
-    }))
+    let entries: Vec<Complex64> = (0..n * n)
+        .into_par_iter()
+        .map(|idx| {
+            let uses = &plan.index[idx * per_entry..(idx + 1) * per_entry];
+            cached_entry(
+                &panels[idx / n],
+                opts.symmetry,
+                &ctx,
+                steady.as_ref().map_or(0.0, |v| v[idx]),
+                &plan.moments[idx * images..(idx + 1) * images],
+                &|u: usize| values[uses[u] as usize],
+            )
+        })
+        .collect();
+    Ok(DMatrix::from_vec(n, n, entries))
 }
 
 /// [`influence_matrix`] evaluating the kernel numerator at every use (no memo): the
@@ -595,7 +695,7 @@ mod tests {
             .unwrap();
         let arguments: Vec<_> = lattice_arguments(lattice.panels(), true, 5).collect();
         assert_eq!(arguments.len(), 100_000);
-        let plan = SamplePlan::new(arguments.into_iter());
+        let plan = SamplePlan::new(arguments.into_iter(), Vec::new());
         assert_eq!(plan.distinct.len(), 9073);
     }
 }

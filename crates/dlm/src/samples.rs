@@ -36,11 +36,21 @@ pub(crate) struct SamplePlan {
     pub(crate) distinct: Vec<(f64, f64)>,
     /// Per use (in the assembly's order), the index into `distinct`.
     pub(crate) index: Vec<u32>,
+    /// Per entry and doublet line (the sending box's own line, then its image), the
+    /// line-integral moments `∫ξⁿ/(ȳ − ξ)² dξ` (n = 0..4): geometry only, like the plan.
+    pub(crate) moments: Vec<[f64; 5]>,
+    /// Per Mach number (its bits), the steady horseshoe part of every entry
+    /// (`Δx/2 · w0`, column-major), most recent last: it depends on the geometry and `M`
+    /// only, not on `k`.
+    steady: Mutex<Vec<(u64, Arc<Vec<f64>>)>>,
 }
+
+/// Mach numbers whose steady parts a plan keeps (a matched-Mach search visits a few).
+const STEADY_KEPT: usize = 8;
 
 impl SamplePlan {
     /// Deduplicate `arguments` by their exact bits.
-    pub(crate) fn new<I>(arguments: I) -> SamplePlan
+    pub(crate) fn new<I>(arguments: I, moments: Vec<[f64; 5]>) -> SamplePlan
     where
         I: Iterator<Item = (f64, f64)>,
     {
@@ -54,7 +64,21 @@ impl SamplePlan {
                 })
             })
             .collect();
-        SamplePlan { distinct, index }
+        SamplePlan {
+            distinct,
+            index,
+            moments,
+            steady: Mutex::new(Vec::new()),
+        }
+    }
+
+    /// The steady parts at the Mach number with bits `mach` (built by `build` on first
+    /// use, then shared: a hit returns the very values `build` would make).
+    pub(crate) fn steady<B>(&self, mach: u64, build: B) -> Arc<Vec<f64>>
+    where
+        B: FnOnce() -> Vec<f64>,
+    {
+        kept_or_build(&self.steady, mach, STEADY_KEPT, build)
     }
 
     /// `p` at every distinct argument, in parallel (each value a pure function of its
@@ -96,21 +120,35 @@ where
     B: FnOnce() -> SamplePlan,
 {
     let key = fingerprint(panels, symmetry, points);
-    if let Some((_, plan)) = PLANS
+    kept_or_build(&PLANS, key, PLANS_KEPT, build)
+}
+
+/// The value kept under `key` in `cache` (most recent last, at most `kept`), or `build`'s
+/// kept there: a hit returns the very value `build` would make.
+fn kept_or_build<K: PartialEq, V, B>(
+    cache: &Mutex<Vec<(K, Arc<V>)>>,
+    key: K,
+    kept: usize,
+    build: B,
+) -> Arc<V>
+where
+    B: FnOnce() -> V,
+{
+    if let Some((_, v)) = cache
         .lock()
-        .expect("sample plan cache")
+        .expect("DLM cache")
         .iter()
         .find(|(k, _)| *k == key)
     {
-        return plan.clone();
+        return v.clone();
     }
-    let plan = Arc::new(build());
-    let mut plans = PLANS.lock().expect("sample plan cache");
-    if plans.len() >= PLANS_KEPT {
-        plans.remove(0);
+    let value = Arc::new(build());
+    let mut values = cache.lock().expect("DLM cache");
+    if values.len() >= kept {
+        values.remove(0);
     }
-    plans.push((key, plan.clone()));
-    plan
+    values.push((key, value.clone()));
+    value
 }
 
 /// A hasher for pairs of float bit patterns: FxHash's rotate–xor–multiply per word and

@@ -233,14 +233,26 @@ pub fn df_lco(airfoil: &Airfoil, amplitude_ratio: f64) -> Result<DfLco, Continua
     let at = |a: f64| -> Result<Option<FlutterPoint>, ContinuationError> {
         Ok(lco_at(airfoil, &table, a, &options)?.flutter)
     };
-    let centre = at(amplitude_ratio)?.ok_or_else(|| {
+    let delta = 1e-3 * (amplitude_ratio - 1.0).min(1.0);
+    let side = |a: f64| at(a).map(|f| f.map_or(f64::INFINITY, |f| f.speed));
+    // The three V-g analyses in parallel (rayon): each a pure function of its amplitude
+    // and the table's Q(k), the same bits on any thread count; errors in the order the
+    // sequential code met them.
+    let (centre, (plus, minus)) = rayon::join(
+        || at(amplitude_ratio),
+        || {
+            rayon::join(
+                || side(amplitude_ratio + delta),
+                || side(amplitude_ratio - delta),
+            )
+        },
+    );
+    let centre = centre?.ok_or_else(|| {
         ContinuationError::NoOrbit(format!(
             "the describing function has no LCO at A/s = {amplitude_ratio} (no flutter of the equivalent linear model in the V-g range)"
         ))
     })?;
-    let delta = 1e-3 * (amplitude_ratio - 1.0).min(1.0);
-    let side = |a: f64| at(a).map(|f| f.map_or(f64::INFINITY, |f| f.speed));
-    let slope = side(amplitude_ratio + delta)? - side(amplitude_ratio - delta)?;
+    let slope = plus? - minus?;
     Ok(DfLco {
         amplitude_ratio,
         velocity: centre.speed,

@@ -230,8 +230,10 @@ fn biased_describing_function_mean_equation_is_the_static_equilibrium() {
 
 /// Determinism of the parallel paths: the DF LCO over several amplitudes (amplitudes in
 /// parallel, the V-g grid's Q(k) prefetched in parallel), a pitch-stiffness study
-/// (values in parallel) and the Roger fit (its grid's Q(k) prefetched) give the same bits on one thread as on two, each with a fresh
-/// table, and the same number of distinct Q(k) evaluations.
+/// (values in parallel), the Roger fit (its grid's Q(k) prefetched) and the continuation's
+/// describing-function start (its three amplitudes in parallel) give the same bits on one
+/// thread as on two, each with a fresh table, and the same number of distinct Q(k)
+/// evaluations.
 #[test]
 fn parallel_lco_and_study_are_thread_count_independent() {
     let airfoil = crate::test_support::seed("rigid", 2400);
@@ -260,7 +262,12 @@ fn parallel_lco_and_study_are_thread_count_independent() {
                 .unwrap();
                 // The RFA grid's Q(k), prefetched in parallel by the fit.
                 let fit = airfoil.fit_rfa_with(0.0, &table).unwrap();
-                (format!("{lco:?} {study:?} {fit:?}"), table.evaluations())
+                // The continuation's DF start: its three V-g analyses in parallel.
+                let start = crate::continuation::df_lco(&airfoil, 1.5).unwrap();
+                (
+                    format!("{lco:?} {study:?} {fit:?} {start:?}"),
+                    table.evaluations(),
+                )
             })
     };
     assert_eq!(on(1), on(2));
