@@ -112,7 +112,6 @@ fn boundary_json_and_output_report_the_fold_curve() {
 fn boundary_bad_arguments_exit_2() {
     let file = common::temp_file("boundary-not-a-dir", "x");
     for (args, needle) in [
-        (vec!["--bifurcation", "period_doubling"], "not built"),
         (vec!["--bifurcation", "neimark_sacker"], "not built"),
         (vec!["--bifurcation", "grazing"], "not built"),
         (vec!["--bifurcation", "hopf"], "--bifurcation"),

@@ -19,8 +19,8 @@ pub struct Args {
     /// Where the branch starts.
     #[command(flatten)]
     pub start: StartArgs,
-    /// The bifurcation to follow: fold, period_doubling, neimark_sacker or grazing (only
-    /// fold is built).
+    /// The bifurcation to follow: fold, period_doubling, neimark_sacker or grazing (fold
+    /// and period_doubling are built).
     #[arg(long)]
     pub bifurcation: String,
     /// The parameter: a numeric model field by its dotted path, e.g.
@@ -63,7 +63,7 @@ pub fn run(args: &Args) -> Result<()> {
     })?;
     if !kind.built() {
         return Err(InputError(format!(
-            "--bifurcation {}: the {} boundary is not built yet (only fold is)",
+            "--bifurcation {}: the {} boundary is not built yet (only fold and period_doubling are)",
             kind.name(),
             kind.name()
         ))

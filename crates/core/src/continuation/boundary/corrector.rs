@@ -6,8 +6,9 @@ use nalgebra::{DMatrix, DVector};
 
 use super::super::arclength::admissible;
 use super::super::ContinuationError;
-use super::fold::{fold_system, Border, Layout};
+use super::fold::{Border, Layout};
 use super::model::ParameterModel;
+use super::system::defining_system;
 
 /// Residual tolerance: the shooting rows over the state scale and the test function.
 const RESIDUAL: f64 = 1e-10;
@@ -41,7 +42,8 @@ pub(crate) fn newton(
         if !admissible(&layout.orbit(&y).0) {
             return Ok(None);
         }
-        let Some((value, j, _)) = fold_system(model, layout, border, &y)? else {
+        let Some((value, j, _)) = defining_system(layout.condition, model, layout, border, &y)?
+        else {
             return Ok(None);
         };
         let mut a = DMatrix::zeros(n, n);
@@ -56,7 +58,9 @@ pub(crate) fn newton(
         y += &step;
         let size = step.amax();
         if size < STEP && value.amax() < RESIDUAL {
-            let Some((value, jacobian, next)) = fold_system(model, layout, border, &y)? else {
+            let Some((value, jacobian, next)) =
+                defining_system(layout.condition, model, layout, border, &y)?
+            else {
                 return Ok(None);
             };
             if value.amax() < RESIDUAL {

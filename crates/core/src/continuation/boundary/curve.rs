@@ -8,8 +8,9 @@ use super::super::orbit::{summarize, system_at};
 use super::super::start::from_maximum;
 use super::super::{follow, grazing, BranchPoint, Orbit, Start};
 use super::corrector::{newton, Corrected};
-use super::fold::{shooting, Border, Layout};
+use super::fold::{Border, Layout};
 use super::model::{field_value, ParameterModel};
+use super::system::{condition_matrix, defining_system, test_value};
 use super::{
     BifurcationKind, BoundaryCurve, BoundaryError, BoundaryOptions, BoundaryPoint, BoundaryStop,
     Codim2, DirectionStop, Parameter,
@@ -67,7 +68,7 @@ pub fn boundary(
     let airfoil = crate::Airfoil::new(spec)?;
     let model = ParameterModel::new(spec, &parameter.path, airfoil.mach_at(start.velocity()))?;
     let p_scale = if p0 != 0.0 { p0.abs() } else { hi - lo };
-    let (layout, y0, border) = locate(&model, start, p0, p_scale, options)?;
+    let (layout, y0, border) = locate(&model, kind, start, p0, p_scale, options)?;
     let first = point(&model, &layout, &y0, &border, 0)?;
     let Some(t0) = curve_tangent(&model, &layout, &border, &y0)? else {
         return Err(BoundaryError::NotLocated {
@@ -75,6 +76,7 @@ pub fn boundary(
             velocity: first.summary.velocity,
         });
     };
+    let monitor = watch(&model, &layout, &y0)?;
     let mut sides = Vec::new();
     let mut stops = Vec::new();
     let mut codim2 = Vec::new();
@@ -91,6 +93,7 @@ pub fn boundary(
             direction: direction as i64,
             points: Vec::new(),
             codim2: Vec::new(),
+            monitor: monitor.clone(),
         };
         let stop = walk.run()?;
         stops.push(DirectionStop {
@@ -112,10 +115,13 @@ pub fn boundary(
     })
 }
 
-/// The branch through `start` at `p0`, its fold nearest the start, and the fold located on the
-/// defining system at `p0` from the branch point there (or a neighbour).
+/// The branch through `start` at `p0`, its bifurcation of `kind` nearest the start, and
+/// that bifurcation located on its defining system at `p0` from the branch's orbit there
+/// (a fold: the branch point at the turn, or a neighbour; a period doubling: the orbit the
+/// branch located by regula falsi on its multiplier).
 fn locate(
     model: &ParameterModel,
+    kind: BifurcationKind,
     start: Start,
     p0: f64,
     p_scale: f64,
@@ -124,44 +130,62 @@ fn locate(
     let (airfoil, rfa) = model.at(p0)?;
     let orbit = start.orbit(&airfoil, &rfa)?;
     let branch = follow(&airfoil, &rfa, &orbit, &options.branch)?;
-    let kind = BifurcationKind::Fold.name();
+    let name = kind.name();
     let (lo, hi) = options.branch.speed_range;
-    // The fold nearest the start along the branch (the smallest |point|: the branch's
-    // backward side is stored first, reversed, so the first in storage order would be
-    // the farthest back).
-    let Some(i) = branch
+    // The bifurcation nearest the start along the branch (the smallest |point|: the
+    // branch's backward side is stored first, reversed, so the first in storage order
+    // would be the farthest back).
+    let nearest = branch
         .points
         .iter()
         .enumerate()
-        .filter(|(_, p)| p.bifurcation == Some(kind))
+        .filter(|(_, p)| p.bifurcation == Some(name))
         .min_by_key(|(_, p)| p.point.unsigned_abs())
-        .map(|(i, _)| i)
-    else {
-        return Err(BoundaryError::NoBifurcation {
-            kind,
-            lo,
-            hi,
-            stops: branch.stops.join("; "),
-        });
+        .map(|(i, _)| i);
+    let no_bifurcation = || BoundaryError::NoBifurcation {
+        kind: name,
+        lo,
+        hi,
+        stops: branch.stops.join("; "),
     };
+    let i = nearest.ok_or_else(no_bifurcation)?;
     let velocity = branch.points[i].summary.velocity;
-    let candidates = [Some(i), i.checked_sub(1), Some(i + 1)];
-    for j in candidates.into_iter().flatten() {
-        let Some(p) = branch.points.get(j) else {
-            continue;
-        };
-        let Some(orbit) = orbit_of(&airfoil, &rfa, p) else {
-            continue;
-        };
+    let candidates: Vec<Orbit> = match kind {
+        BifurcationKind::PeriodDoubling => {
+            // The located doubling between points i − 1 and i (its airspeed between
+            // theirs), else the located one nearest them.
+            let before = branch.points[i.saturating_sub(1)].summary.velocity;
+            let middle = 0.5 * (before + velocity);
+            let mut found = branch.period_doublings.clone();
+            found.sort_by(|a, b| {
+                (a.velocity - middle)
+                    .abs()
+                    .total_cmp(&(b.velocity - middle).abs())
+            });
+            found.truncate(1);
+            if found.is_empty() {
+                return Err(no_bifurcation());
+            }
+            found
+        }
+        _ => [Some(i), i.checked_sub(1), Some(i + 1)]
+            .into_iter()
+            .flatten()
+            .filter_map(|j| branch.points.get(j))
+            .filter_map(|p| orbit_of(&airfoil, &rfa, p))
+            .collect(),
+    };
+    for orbit in candidates {
         let layout = Layout {
             sc: Scaling::of(&orbit),
             template: orbit.clone(),
             p_scale,
+            condition: kind,
         };
         let y = layout.point(&orbit, p0);
         let m = layout.m();
-        let (_, j0) = shooting(model, &layout, &y)?;
-        let Some(border) = Border::of(&j0.columns(0, m).into_owned()) else {
+        let a = condition_matrix(kind, model, &layout, &y)?;
+        let Some(border) = Border::of(&a) else {
             continue;
         };
         // Fixed parameter: the row holds p̂.
@@ -169,14 +193,16 @@ fn locate(
         row[m + 1] = 1.0;
         if let Some(c) = newton(model, &layout, &border, &y, &row, LOCATE_ITERATIONS)? {
             let layout = Layout {
-                sc: layout.sc.clone(),
                 template: layout.orbit(&c.y).0,
-                p_scale,
+                ..layout
             };
             return Ok((layout, c.y, c.border));
         }
     }
-    Err(BoundaryError::NotLocated { kind, velocity })
+    Err(BoundaryError::NotLocated {
+        kind: name,
+        velocity,
+    })
 }
 
 /// The orbit of a branch point, from its start state (a pitch maximum) cut at the band
@@ -192,6 +218,30 @@ fn orbit_of(
     from_maximum(&ss, u, &x0, p.summary.frequency_hz).ok()
 }
 
+/// The condition watched along a curve of `layout.condition` for a codimension-2 point:
+/// a period doubling along a fold curve, a fold along a period-doubling curve.
+fn watched(kind: BifurcationKind) -> BifurcationKind {
+    match kind {
+        BifurcationKind::Fold => BifurcationKind::PeriodDoubling,
+        _ => BifurcationKind::Fold,
+    }
+}
+
+/// The watched condition's border (its matrix's smallest singular vectors at `y`) and test
+/// function there.
+fn watch(
+    model: &ParameterModel,
+    layout: &Layout,
+    y: &DVector<f64>,
+) -> Result<Option<(Border, f64)>, BoundaryError> {
+    let kind = watched(layout.condition);
+    let a = condition_matrix(kind, model, layout, y)?;
+    let Some(border) = Border::of(&a) else {
+        return Ok(None);
+    };
+    Ok(test_value(kind, model, layout, &border, y)?.map(|(g, next)| (next, g)))
+}
+
 /// The unit tangent of the curve at `y`, oriented along increasing parameter.
 fn curve_tangent(
     model: &ParameterModel,
@@ -199,7 +249,7 @@ fn curve_tangent(
     border: &Border,
     y: &DVector<f64>,
 ) -> Result<Option<DVector<f64>>, BoundaryError> {
-    let Some((_, j, _)) = super::fold::fold_system(model, layout, border, y)? else {
+    let Some((_, j, _)) = defining_system(layout.condition, model, layout, border, y)? else {
         return Ok(None);
     };
     let mut seed = DVector::zeros(y.len());
@@ -218,10 +268,7 @@ fn point(
     let (orbit, p) = layout.orbit(y);
     let (airfoil, rfa) = model.at(p)?;
     let ss = system_at(&airfoil, &rfa, orbit.velocity)?;
-    let m = layout.m();
-    let (_, j) = shooting(model, layout, y)?;
-    let g =
-        super::fold::test_function(&j.columns(0, m).into_owned(), border).map_or(f64::NAN, |t| t.0);
+    let g = test_value(layout.condition, model, layout, border, y)?.map_or(f64::NAN, |t| t.0);
     Ok(BoundaryPoint {
         point: index,
         parameter: p,
@@ -244,6 +291,9 @@ struct Walk<'a> {
     direction: i64,
     points: Vec<BoundaryPoint>,
     codim2: Vec<Codim2>,
+    /// The other condition watched along the curve (a fold's multiplier −1, a period
+    /// doubling's singular shooting Jacobian): its border and last test function.
+    monitor: Option<(Border, f64)>,
 }
 
 impl Walk<'_> {
@@ -306,10 +356,12 @@ impl Walk<'_> {
             };
             let (ip, iu) = (n - 1, n - 2);
             let turned = |i: usize| t_new[i] * self.t[i] < 0.0;
-            let cusp = turned(ip) && turned(iu);
+            // Two folds meet where a fold curve reverses in both p and U.
+            let cusp = self.layout.condition == BifurcationKind::Fold && turned(ip) && turned(iu);
             let index = self.direction * (self.points.len() as i64 + 1);
             let found = point(self.model, self.layout, &y, &border, index)?;
             let velocity = found.summary.velocity;
+            self.fold_flip(&y, p, velocity)?;
             self.points.push(found);
             if cusp {
                 self.codim2.push(Codim2 {
@@ -329,5 +381,29 @@ impl Walk<'_> {
                 self.ds = (2.0 * self.ds).min(self.options.max_step);
             }
         }
+    }
+
+    /// A fold–flip point between the last point and `y` (at `p`, `velocity`): the watched
+    /// condition's test function changes sign. Reported where it interpolates to 0
+    /// linearly between the two points.
+    fn fold_flip(&mut self, y: &DVector<f64>, p: f64, velocity: f64) -> Result<(), BoundaryError> {
+        let Some((border, before)) = self.monitor.take() else {
+            return Ok(());
+        };
+        let kind = watched(self.layout.condition);
+        let Some((g, next)) = test_value(kind, self.model, self.layout, &border, y)? else {
+            return Ok(());
+        };
+        if g * before < 0.0 {
+            let (last, p_last) = self.layout.orbit(&self.y);
+            let w = before / (before - g);
+            self.codim2.push(Codim2 {
+                kind: "fold_flip",
+                parameter: p_last + w * (p - p_last),
+                velocity: last.velocity + w * (velocity - last.velocity),
+            });
+        }
+        self.monitor = Some((next, g));
+        Ok(())
     }
 }

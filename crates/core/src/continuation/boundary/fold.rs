@@ -21,7 +21,8 @@ use super::super::orbit::{residual, system_at, Orbit};
 use super::super::ContinuationError;
 use super::model::ParameterModel;
 
-/// The unknowns of a boundary point `y = [ẑ, U/U₀, p/p_s]` and their meaning.
+/// The unknowns of a boundary point `y = [ẑ, U/U₀, p/p_s]`, their meaning, and the
+/// condition the curve follows.
 #[derive(Clone)]
 pub(crate) struct Layout {
     /// The family's segment regions (the orbit the unknowns fill in).
@@ -30,6 +31,8 @@ pub(crate) struct Layout {
     pub(crate) sc: Scaling,
     /// The parameter's scale.
     pub(crate) p_scale: f64,
+    /// The defining condition appended to the shooting equations.
+    pub(crate) condition: super::BifurcationKind,
 }
 
 impl Layout {
@@ -162,16 +165,34 @@ pub(crate) fn fold_system(
     let (_, jp) = shooting(model, layout, &(y + &along * eps))?;
     let (_, jm) = shooting(model, layout, &(y - &along * eps))?;
     let dj = (jp - jm) / (2.0 * eps);
-    let gradient = -(w.transpose() * dj) * norm;
+    let gradient = (-(w.transpose() * dj) * norm).transpose();
+    Ok(assemble(&r, &j, g, &gradient, &v, &w))
+}
+
+/// `[r; g]`, the Jacobian `[j; ∇gᵀ]` and the next border (`b` the left vector `w`, `c` the
+/// right vector `v`, both normalised); `None` when either vector vanishes.
+pub(crate) fn assemble(
+    r: &DVector<f64>,
+    j: &DMatrix<f64>,
+    g: f64,
+    gradient: &DVector<f64>,
+    v: &DVector<f64>,
+    w: &DVector<f64>,
+) -> Option<FoldSystem> {
+    let m = r.len();
+    let (nv, nw) = (v.norm(), w.norm());
+    if !(nv > 0.0 && nv.is_finite() && nw > 0.0 && nw.is_finite()) {
+        return None;
+    }
     let mut value = DVector::zeros(m + 1);
-    value.rows_mut(0, m).copy_from(&r);
+    value.rows_mut(0, m).copy_from(r);
     value[m] = g;
     let mut full = DMatrix::zeros(m + 1, m + 2);
-    full.view_mut((0, 0), (m, m + 2)).copy_from(&j);
-    full.row_mut(m).copy_from(&gradient);
+    full.view_mut((0, 0), (m, m + 2)).copy_from(j);
+    full.row_mut(m).copy_from(&gradient.transpose());
     let next = Border {
-        b: &w / w.norm(),
-        c: &v / norm,
+        b: w / nw,
+        c: v / nv,
     };
-    Ok(Some((value, full, next)))
+    Some((value, full, next))
 }

@@ -15,6 +15,15 @@
 //! it): `g = 0` exactly where `J_z` is singular, `b` and `c` its left and right null
 //! vectors at the last point.
 //!
+//! **Period doubling** (`doubling.rs`): the monodromy `M` has the multiplier −1. The
+//! condition is the test function `g` of the bordered `[[M + I, b], [cᵀ, 0]]` (`n + 1`
+//! square, `n` the state size), `b` and `c` the left and right null vectors of `M + I` at
+//! the last point, from the branch's period doubling located by regula falsi on `|μ| − 1`.
+//!
+//! Along either curve the other condition is watched: where its test function changes sign
+//! between two points, a codimension-2 `fold_flip` point (a fold with a multiplier −1) is
+//! reported, the curve going on.
+//!
 //! The `m + 1` equations in `m + 2` unknowns are continued by pseudo-arclength (predictor
 //! along the null vector of their Jacobian, Newton corrector on the hyperplane normal to
 //! it, `corrector.rs`), both ways from the located bifurcation, the step doubled after quick
@@ -30,9 +39,13 @@
 
 mod corrector;
 mod curve;
+mod doubling;
 mod fold;
 mod model;
+mod system;
 
+#[cfg(test)]
+mod doubling_tests;
 #[cfg(test)]
 mod tests;
 
@@ -86,7 +99,10 @@ impl BifurcationKind {
     /// Whether its boundary can be continued (the others are refused with
     /// [`BoundaryError::NotBuilt`]).
     pub fn built(self) -> bool {
-        matches!(self, BifurcationKind::Fold)
+        matches!(
+            self,
+            BifurcationKind::Fold | BifurcationKind::PeriodDoubling
+        )
     }
 }
 
@@ -158,7 +174,7 @@ pub struct BoundaryPoint {
     #[serde(flatten)]
     pub summary: OrbitSummary,
     /// The defining condition's test function at the point (fold: `g` of the bordered
-    /// Jacobian).
+    /// airspeed-free Jacobian; period doubling: `g` of the bordered `M + I`).
     pub test_function: f64,
     /// The orbit, for checks and for continuing from it.
     #[serde(skip)]
@@ -168,9 +184,12 @@ pub struct BoundaryPoint {
 /// A codimension-2 point: where the curve itself changes character.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Codim2 {
-    /// `cusp` (two folds meet).
+    /// `cusp` (two folds meet: a fold curve reverses in both p and U; the nearer
+    /// point's values) or `fold_flip` (a fold curve meets a period doubling, or a
+    /// period-doubling curve a fold: the other condition's test function changes sign
+    /// between two points; interpolated linearly to its zero).
     pub kind: &'static str,
-    /// The parameter there (the nearer point's).
+    /// The parameter there.
     pub parameter: f64,
     /// The airspeed there, m/s.
     pub velocity: f64,
@@ -276,7 +295,9 @@ pub enum BoundaryError {
         velocity: f64,
     },
     /// The kind's boundary is not built.
-    #[error("--bifurcation {0}: the {0} boundary is not built yet (only fold)")]
+    #[error(
+        "--bifurcation {0}: the {0} boundary is not built yet (only fold and period_doubling)"
+    )]
     NotBuilt(&'static str),
     /// The parameter's range is wrong or does not hold its starting value.
     #[error("parameter range {problem}")]

@@ -48,9 +48,27 @@ fn fold_curve(spec: &ModelSpec, path: &str, range: (f64, f64), points: usize) ->
     .unwrap()
 }
 
+/// The model of `spec` with the field at `path` set to the point's parameter, built anew
+/// (airfoil and Roger fit), and its state space at the point's airspeed.
+pub(super) fn built_at(
+    spec: &ModelSpec,
+    path: &str,
+    p: &BoundaryPoint,
+) -> (
+    Airfoil,
+    crate::aero::RationalApproximation,
+    crate::statespace::StateSpace,
+) {
+    let spec = spec.with_field(path, p.parameter).unwrap();
+    let airfoil = Airfoil::new(&spec).unwrap();
+    let rfa = airfoil.fit_rfa(0.0).unwrap();
+    let ss = system_at(&airfoil, &rfa, p.summary.velocity).unwrap();
+    (airfoil, rfa, ss)
+}
+
 /// Verner (rtol 1e-12) from the orbit's start over its period: the largest state error
 /// over the state's size.
-fn closure(ss: &crate::statespace::StateSpace, p: &BoundaryPoint) -> f64 {
+pub(super) fn closure(ss: &crate::statespace::StateSpace, p: &BoundaryPoint) -> f64 {
     let mut o = SimulationOptions::new(p.summary.period, 1.0).unwrap();
     o.integrator = Integrator::Verner;
     o.rtol = 1e-12;
@@ -99,13 +117,8 @@ fn the_fold_curve_over_pitch_stiffness_equals_the_branch_folds() {
     let mut worst = (0.0f64, 0.0f64, 0.0f64);
     let mut compared = 0;
     for (i, p) in curve.points.iter().enumerate() {
-        let spec_k = spec
-            .with_field("structure.pitch_stiffness", p.parameter)
-            .unwrap();
-        let airfoil = Airfoil::new(&spec_k).unwrap();
-        let rfa = airfoil.fit_rfa(0.0).unwrap();
+        let (airfoil, rfa, ss) = built_at(&spec, "structure.pitch_stiffness", p);
         let u = p.summary.velocity;
-        let ss = system_at(&airfoil, &rfa, u).unwrap();
         let c = closure(&ss, p);
         let sigma = smallest_singular_value(&ss, &p.orbit);
         worst.1 = worst.1.max(c);
@@ -214,9 +227,9 @@ fn bad_requests_are_refused_naming_the_field() {
             .to_string()
     };
     let k = parameter("structure.pitch_stiffness", (1500.0, 3500.0));
-    let e = run(BifurcationKind::PeriodDoubling, &k);
+    let e = run(BifurcationKind::NeimarkSacker, &k);
     assert!(
-        e.contains("period_doubling") && e.contains("not built"),
+        e.contains("neimark_sacker") && e.contains("not built"),
         "{e}"
     );
     let e = run(
