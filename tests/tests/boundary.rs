@@ -1,4 +1,5 @@
-//! `freeplay boundary` end to end.
+//! `freeplay boundary` end to end, and its curves drawn (`plot boundary`, `plot map
+//! --boundaries`).
 
 mod common;
 
@@ -105,6 +106,61 @@ fn boundary_json_and_output_report_the_fold_curve() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The period-doubling curve over `structure.pitch_stiffness` of the rigid section with
+/// K_α = 1200 (the K_α = 800 model file, pitch stiffness changed) from its 150 m/s `U G`
+/// orbit: the point at the model's K_α is the branch's doubling (160.56638825 m/s, as the
+/// core's continuation test locates it), the curve goes both ways, every point a `U G`
+/// orbit whose test function is 0 to the corrector's tolerance; `--out` writes its rows
+/// with kind `period_doubling`.
+#[test]
+fn boundary_follows_the_period_doubling_curve() {
+    let model = common::rigid_ka1200();
+    let dir = std::env::temp_dir().join(format!("freeplay-e2e-boundary-pd-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let v = run_json(&[
+        "boundary",
+        model.to_str().unwrap(),
+        "--from-run",
+        "150,1",
+        "--bifurcation",
+        "period_doubling",
+        "--parameter",
+        "structure.pitch_stiffness",
+        "--range",
+        "1100:1300",
+        "--speed-range",
+        "140:175",
+        "--max-points",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["kind"], "period_doubling");
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 5, "{v}");
+    let start = points.iter().find(|p| p["point"] == 0).unwrap();
+    assert_eq!(start["parameter"].as_f64().unwrap(), 1200.0);
+    let u = start["velocity"].as_f64().unwrap();
+    assert!((u - 160.56638825).abs() < 1e-6, "{u}");
+    assert!(points.iter().all(|p| p["signature"] == "U G"));
+    assert!(points
+        .iter()
+        .all(|p| p["test_function"].as_f64().unwrap().abs() < 1e-10));
+    let k: Vec<f64> = points
+        .iter()
+        .map(|p| p["parameter"].as_f64().unwrap())
+        .collect();
+    assert!(k[0] < 1200.0 && k[4] > 1200.0, "{k:?}");
+    let rows = common::rows(&dir, "boundaries");
+    assert_eq!(rows.len(), 5);
+    for row in &rows {
+        let kind = row.iter().find(|(k, _)| k == "kind").unwrap().1.clone();
+        assert_eq!(kind, parquet::record::Field::Str("period_doubling".into()));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Bad arguments exit 2 naming the option or field: a kind not built, an unknown kind, a
 /// range without the model's value or not `LO:HI`, a field that is not numeric, a start
 /// without an orbit; an `--output` that is a file.
@@ -140,4 +196,96 @@ fn boundary_bad_arguments_exit_2() {
         assert_eq!(out.status.code(), Some(2), "{all:?}: {stderr}");
         assert!(stderr.contains(needle), "{all:?}: {stderr}");
     }
+}
+
+/// A fold curve over K_α (rigid K_α = 2400 from the 160 m/s LCO, 3 points each way) drawn
+/// alone and over a small K_α × U map (3 K_α × 5 speeds at α₀/s = 3, the axes of
+/// `sweeps/pitch-stiffness-map.json`): both PNGs exist with the reported size, several
+/// colours and ink; the summary lists the curve (7 points, K_α and U ranges holding the
+/// model's 2400 and the fold's 148.58 m/s); the map's summary is the map's. A BDIR without
+/// `boundaries/` exits 2 for both figures.
+#[test]
+fn plots_draw_boundary_curves_alone_and_over_the_map() {
+    let dir = std::env::temp_dir().join(format!("freeplay-e2e-bplot-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
+    let bdir = dir.join("bdir");
+    let mut args = BASE.to_vec();
+    let b = s(&bdir);
+    args.extend(["--speed-range", "100:250", "--max-points", "3", "--out", &b]);
+    let out = run(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fig = dir.join("boundary.png");
+    let summary = run_json(&["plot", "boundary", &b, "-o", &s(&fig), "--json"]);
+    assert_eq!(summary["figure"], "boundary");
+    common::check_png(&summary, 3);
+    let curves = summary["curves"].as_array().unwrap();
+    assert_eq!(curves.len(), 1, "{summary}");
+    let c = &curves[0];
+    assert_eq!(c["kind"], "fold");
+    assert_eq!(c["parameter_path"], "structure.pitch_stiffness");
+    assert_eq!(c["points"], 7);
+    let k = c["parameter_range"].as_array().unwrap();
+    assert!(k[0].as_f64().unwrap() < 2400.0 && k[1].as_f64().unwrap() > 2400.0);
+    let u = c["velocity_range"].as_array().unwrap();
+    assert!(u[0].as_f64().unwrap() < 148.6 && u[1].as_f64().unwrap() > 148.5);
+
+    let spec = common::temp_file(
+        "kmap.json",
+        &format!(
+            r#"{{"name": "e2e-kmap", "model": "{}", "kind": "map",
+                "velocity": {{"start": 140.0, "stop": 160.0, "count": 5}},
+                "a0_ratio": {{"values": [3.0]}},
+                "axes": [{{"path": "structure.pitch_stiffness", "start": 2000.0, "stop": 2800.0, "count": 3}}],
+                "duration": 2.0, "transient": 1.0}}"#,
+            common::root()
+                .join("sweeps/models/rigid-ka2400.json")
+                .display()
+        ),
+    );
+    let data = dir.join("kmap");
+    common::sweep_quietly(&spec, &data);
+    let map = s(&dir.join("map.png"));
+    let data = s(&data);
+    let map_args = |boundaries: &str| {
+        vec![
+            "plot".to_string(),
+            "map".into(),
+            data.clone(),
+            "--x".into(),
+            "velocity".into(),
+            "--y".into(),
+            "structure.pitch_stiffness".into(),
+            "--boundaries".into(),
+            boundaries.to_string(),
+            "-o".into(),
+            map.clone(),
+            "--json".into(),
+        ]
+    };
+    let with = map_args(&b);
+    let summary = run_json(&with.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(summary["figure"], "map");
+    common::check_png(&summary, 3);
+    assert_eq!(summary["points"], 15, "{summary}");
+
+    // A directory without boundaries: exit 2 naming it, for both figures.
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let bad = map_args(&s(&empty));
+    for all in [
+        bad.iter().map(String::as_str).collect::<Vec<_>>(),
+        vec!["plot", "boundary", empty.to_str().unwrap()],
+    ] {
+        let out = run(&all);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{all:?}: {stderr}");
+        assert!(stderr.contains("boundaries"), "{stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

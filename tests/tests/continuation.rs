@@ -440,11 +440,7 @@ fn plots_draw_continued_branches() {
 /// most 3e-5 within 0.01 m/s; the unit test measures 2.7e-6 at the switch).
 #[test]
 fn continue_follows_the_period_doubled_branch() {
-    let model = std::fs::read_to_string(common::root().join("sweeps/models/rigid-ka800.json"))
-        .unwrap()
-        .replace("\"pitch_stiffness\": 800.0", "\"pitch_stiffness\": 1200.0");
-    assert!(model.contains("1200.0"));
-    let path = common::temp_file("rigid-ka1200.json", &model);
+    let path = common::rigid_ka1200();
     let dir = std::env::temp_dir().join(format!("freeplay-e2e-cont-pd-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let v = run_json(&[

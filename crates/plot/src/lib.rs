@@ -6,6 +6,7 @@
 //! data come from [`data`]'s readers or from the caller (frequency-domain results);
 //! [`summary`] gives the numbers each figure shows.
 
+pub mod boundaries;
 pub mod data;
 mod figure;
 pub mod headline;
@@ -174,12 +175,32 @@ pub fn map(data: &MapData, path: &Path) -> Result<Rendered, PlotError> {
 /// Draw the stability map of `data` as `view` selects it (axes, filters, one panel per
 /// value of a remaining axis) to `path`.
 pub fn map_view(data: &MapData, view: &MapView, path: &Path) -> Result<Rendered, PlotError> {
+    map_with_boundaries(data, view, &[], path)
+}
+
+/// Draw the stability map of `data` as `view` selects it, with the continued `boundaries`
+/// whose parameter is one of its axes (the other the airspeed) drawn over every panel.
+pub fn map_with_boundaries(
+    data: &MapData,
+    view: &MapView,
+    boundaries: &[boundaries::BoundaryCurve],
+    path: &Path,
+) -> Result<Rendered, PlotError> {
     let figure = figure::Map {
         data,
         view,
         panels: data.select(view)?,
+        boundaries,
     };
     figure::render(&figure, &data.title, path, MAP_SIZE)
+}
+
+/// Draw stability boundaries: the airspeed of each curve against its parameter.
+pub fn boundary(data: &boundaries::BoundaryData, path: &Path) -> Result<Rendered, PlotError> {
+    if data.curves.is_empty() {
+        return Err(PlotError::Data("no boundary curves to draw".into()));
+    }
+    figure::render(&figure::Boundary(data), &data.title, path, MAP_SIZE)
 }
 
 /// Draw the bifurcation diagram (α/s at α̇ = 0 against airspeed) to `path`.

@@ -52,6 +52,54 @@ pub enum Contents<'a> {
     Lco(LcoFigure<'a>),
     /// A parameter study.
     Study(StudyFigure),
+    /// Stability boundaries.
+    Boundary(BoundaryFigure),
+}
+
+/// Stability boundaries: each curve drawn.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundaryFigure {
+    /// The curves, in file order.
+    pub curves: Vec<BoundaryCurveFigure>,
+}
+
+/// One boundary drawn: its curve number, kind, parameter, points and ranges.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundaryCurveFigure {
+    /// The curve number.
+    pub curve: i64,
+    /// The bifurcation followed.
+    pub kind: String,
+    /// The parameter's dotted path.
+    pub parameter_path: String,
+    /// Points drawn.
+    pub points: usize,
+    /// The parameter's range `[lo, hi]`.
+    pub parameter_range: [f64; 2],
+    /// The airspeed range `[lo, hi]`, m/s.
+    pub velocity_range: [f64; 2],
+}
+
+/// The boundary figure of `data`: each curve's numbers.
+pub fn boundary(data: &crate::boundaries::BoundaryData) -> BoundaryFigure {
+    let span = |v: &mut dyn Iterator<Item = f64>| {
+        v.fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], x| {
+            [lo.min(x), hi.max(x)]
+        })
+    };
+    let curves = data
+        .curves
+        .iter()
+        .map(|c| BoundaryCurveFigure {
+            curve: c.curve,
+            kind: c.kind.clone(),
+            parameter_path: c.parameter_path.clone(),
+            points: c.points.len(),
+            parameter_range: span(&mut c.points.iter().map(|p| p.0)),
+            velocity_range: span(&mut c.points.iter().map(|p| p.1)),
+        })
+        .collect();
+    BoundaryFigure { curves }
 }
 
 /// A panel of a map: its caption and how many points it draws.

@@ -158,6 +158,17 @@ pub fn png_size(path: &Path) -> (u32, u32) {
     (be(16), be(20))
 }
 
+/// The rigid seed section with K_α = 1200 N·m/rad (the K_α = 800 model file, pitch
+/// stiffness changed; its `U G` orbit doubles at 160.566 m/s), written to a temporary file.
+#[allow(dead_code)]
+pub fn rigid_ka1200() -> PathBuf {
+    let model = std::fs::read_to_string(root().join("sweeps/models/rigid-ka800.json"))
+        .unwrap()
+        .replace("\"pitch_stiffness\": 800.0", "\"pitch_stiffness\": 1200.0");
+    assert!(model.contains("1200.0"));
+    temp_file("rigid-ka1200.json", &model)
+}
+
 /// The figure exists, has the reported size, several colours and some (not all) ink.
 pub fn check_png(summary: &serde_json::Value, min_colours: u64) -> PathBuf {
     let path = PathBuf::from(summary["out"].as_str().unwrap());

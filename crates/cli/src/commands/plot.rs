@@ -1,4 +1,4 @@
-//! `freeplay plot map|bifurcation|run|vg|lco|study ...`: figures (PNG or SVG by the output
+//! `freeplay plot map|bifurcation|run|vg|lco|study|boundary ...`: figures (PNG or SVG by the output
 //! file's extension) from sweep datasets, runs and models.
 
 use std::path::{Path, PathBuf};
@@ -40,6 +40,19 @@ pub enum Figure {
     /// A parameter study (`freeplay study`): natural and flutter frequencies, flutter and
     /// divergence speeds against K_α or the thickness (seed Figs. 3–5).
     Study(StudyArgs),
+    /// Stability boundaries (`freeplay boundary --out BDIR`): the airspeed of each curve
+    /// against its parameter, one line per curve (a fold solid, the other kinds dashed).
+    Boundary(BoundaryArgs),
+}
+
+/// Arguments of `freeplay plot boundary`.
+#[derive(Debug, clap::Args)]
+pub struct BoundaryArgs {
+    /// The boundary directory (with `boundaries/part-*.parquet`).
+    pub dir: PathBuf,
+    /// Output file (default `BDIR/boundary.png`) and `--json`.
+    #[command(flatten)]
+    pub out: OutArgs,
 }
 
 /// Options shared by every figure.
@@ -89,6 +102,10 @@ pub struct MapArgs {
     /// The linear flutter line (drawn on an airspeed axis of a one-model dataset).
     #[command(flatten)]
     pub flutter: FlutterLineArgs,
+    /// A boundary directory (`freeplay boundary --out BDIR`): its curves drawn over the
+    /// map where their parameter is one axis and the airspeed the other.
+    #[arg(long, value_name = "BDIR")]
+    pub boundaries: Option<PathBuf>,
     /// Output file (default `DIR/map.png`) and `--json`.
     #[command(flatten)]
     pub out: OutArgs,
@@ -187,6 +204,7 @@ pub fn run(args: &Args) -> Result<()> {
         Figure::Vg(a) => vg_figure(a),
         Figure::Lco(a) => lco_figure(a),
         Figure::Study(a) => study_figure(a),
+        Figure::Boundary(a) => boundary_figure(a),
     }
 }
 
@@ -255,7 +273,11 @@ fn map(args: &MapArgs) -> Result<()> {
     // Of the points drawn: per α₀/s the speed range of each class and the lowest divergent
     // speed (Fig. 11).
     let shown = summary::map(&d, &view)?;
-    let rendered = freeplay_plot::map_view(&d, &view, &path)?;
+    let boundaries = match &args.boundaries {
+        Some(dir) => read_boundaries(dir)?,
+        None => Vec::new(),
+    };
+    let rendered = freeplay_plot::map_with_boundaries(&d, &view, &boundaries, &path)?;
     finish(&args.out, &path, rendered, Contents::Map(shown))
 }
 
@@ -278,6 +300,23 @@ fn read_branches(dir: Option<&Path>) -> Result<Vec<data::ContinuedBranch>> {
         Some(dir) => data::read_branches(dir).context("--branches"),
         None => Ok(Vec::new()),
     }
+}
+
+/// The curves of `--boundaries BDIR` / `plot boundary BDIR`.
+fn read_boundaries(dir: &Path) -> Result<Vec<freeplay_plot::boundaries::BoundaryCurve>> {
+    freeplay_plot::boundaries::read_boundaries(dir)
+        .with_context(|| format!("boundaries {}", dir.display()))
+}
+
+fn boundary_figure(args: &BoundaryArgs) -> Result<()> {
+    let path = out_path(&args.out, args.dir.join("boundary.png"))?;
+    let d = freeplay_plot::boundaries::BoundaryData {
+        curves: read_boundaries(&args.dir)?,
+        title: format!("Stability boundaries: {}", file_name(&args.dir)),
+    };
+    let rendered = freeplay_plot::boundary(&d, &path)?;
+    let shown = Contents::Boundary(summary::boundary(&d));
+    finish(&args.out, &path, rendered, shown)
 }
 
 fn run_figure(args: &RunArgs) -> Result<()> {

@@ -6,6 +6,7 @@ use plotters::prelude::*;
 
 use super::style::{chart, legend, marker, mesh, range, vline, Backend, DrawResult, Key, Shape};
 use super::Figure;
+use crate::boundaries::BoundaryCurve;
 use crate::data::MapData;
 use crate::selection::{axis_label, MapView, Panel};
 
@@ -14,6 +15,8 @@ pub(crate) struct Map<'a> {
     pub data: &'a MapData,
     pub view: &'a MapView,
     pub panels: Vec<Panel<'a>>,
+    /// Continued boundaries drawn over every panel whose axes are theirs.
+    pub boundaries: &'a [BoundaryCurve],
 }
 
 /// Class, legend label, marker and colour, in legend order.
@@ -52,7 +55,12 @@ const CLASSES: [(ResponseClass, &str, Shape, RGBColor); 5] = [
 
 impl Figure for Map<'_> {
     fn draw<DB: Backend>(&self, body: &DrawingArea<DB, Shift>) -> DrawResult {
-        let Map { data, view, panels } = self;
+        let Map {
+            data,
+            view,
+            panels,
+            boundaries,
+        } = self;
         let (w, _) = body.dim_in_pixel();
         let (plot_area, side) = body.split_horizontally(w as i32 - 320);
         // The flutter line belongs to the dataset's one model, on an airspeed axis.
@@ -68,6 +76,7 @@ impl Figure for Map<'_> {
         let rows = panels.len().div_ceil(columns).max(1);
         let areas = plot_area.split_evenly((rows, columns));
         let size = if panels.len() > 1 { 5 } else { 7 };
+        let mut curve_keys = Vec::new();
         let (x_label, y_label) = (axis_label(&view.x), axis_label(&view.y));
         for (panel, area) in panels.iter().zip(&areas) {
             let mut ch = chart(area, panel.caption.as_deref().unwrap_or(""), x, y)?;
@@ -83,6 +92,7 @@ impl Figure for Map<'_> {
             if let Some(uf) = flutter {
                 vline(&mut ch, uf, BLACK.stroke_width(2))?;
             }
+            curve_keys = super::boundary::draw_curves(&mut ch, boundaries, &view.x, &view.y)?;
         }
         let mut keys = Vec::new();
         for (name, label, shape, color) in CLASSES {
@@ -104,6 +114,7 @@ impl Figure for Map<'_> {
                 format!("linear flutter {uf:.1} m/s"),
             ));
         }
+        keys.append(&mut curve_keys);
         legend(&side, (4, 30), &keys)?;
         Ok(())
     }

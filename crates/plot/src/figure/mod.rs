@@ -2,6 +2,7 @@
 //! in [`style`].
 
 mod bifurcation;
+mod boundary;
 mod branches;
 mod lco;
 mod map;
@@ -18,6 +19,7 @@ use plotters::prelude::*;
 use crate::{Format, PlotError, Rendered, Size};
 
 pub(crate) use bifurcation::Bifurcation;
+pub(crate) use boundary::Boundary;
 pub(crate) use lco::Lco;
 pub(crate) use map::Map;
 pub(crate) use response::Run;

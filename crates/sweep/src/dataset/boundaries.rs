@@ -7,7 +7,7 @@ use freeplay_core::continuation::boundary::BoundaryCurve;
 
 use super::column::{Column, ColumnType, Fields, Value};
 use super::keys;
-use super::table::{part_numbers, write_part, Record, Shape};
+use super::table::{part_files, part_numbers, read_file, write_part, Record, Shape, Table};
 use crate::error::SweepError;
 
 /// One point of a stability boundary.
@@ -112,6 +112,15 @@ impl Record for BoundaryRow {
             state: row.double_list("state")?,
         })
     }
+}
+
+/// Read every curve of `DIR/boundaries/` (one table per part file, in part order); an
+/// error naming the directory when it has none.
+pub fn read_boundaries(dir: &Path) -> Result<Vec<Table<BoundaryRow>>, SweepError> {
+    part_files(dir, BoundaryRow::TABLE)?
+        .iter()
+        .map(|p| read_file(p))
+        .collect()
 }
 
 /// The number after the highest curve already in `DIR/boundaries/` (0 when none); an
