@@ -6,18 +6,11 @@ mod common;
 use common::{run, run_json};
 
 /// The command's arguments before the options a test adds.
-const BASE: [&str; 10] = [
-    "boundary",
-    "sweeps/models/rigid-ka2400.json",
-    "--from-run",
-    "160,5",
-    "--bifurcation",
-    "fold",
-    "--parameter",
-    "structure.pitch_stiffness",
-    "--range",
-    "2000:2800",
-];
+fn base() -> Vec<&'static str> {
+    let mut args = common::FOLD_OVER_PITCH_STIFFNESS.to_vec();
+    args.push("2000:2800");
+    args
+}
 
 /// The fold curve over `structure.pitch_stiffness` of the rigid K_α = 2400 section from
 /// the 160 m/s LCO: the point at the model's K_α is the branch's fold (148.584 m/s, as
@@ -29,7 +22,7 @@ const BASE: [&str; 10] = [
 fn boundary_json_and_output_report_the_fold_curve() {
     let dir = std::env::temp_dir().join(format!("freeplay-e2e-boundary-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let mut args = BASE.to_vec();
+    let mut args = base();
     args.extend([
         "--speed-range",
         "100:250",
@@ -182,7 +175,7 @@ fn boundary_bad_arguments_exit_2() {
         (vec!["--from-run", "100,5"], "no oscillation"),
         (vec!["--output", file.to_str().unwrap()], "not a directory"),
     ] {
-        let mut all = BASE.to_vec();
+        let mut all = base();
         // A later option replaces the earlier one for these single-valued options.
         for pair in args.chunks(2) {
             if let Some(i) = all.iter().position(|a| *a == pair[0]) {
@@ -211,7 +204,7 @@ fn plots_draw_boundary_curves_alone_and_over_the_map() {
     std::fs::create_dir_all(&dir).unwrap();
     let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
     let bdir = dir.join("bdir");
-    let mut args = BASE.to_vec();
+    let mut args = base();
     let b = s(&bdir);
     args.extend(["--speed-range", "100:250", "--max-points", "3", "--out", &b]);
     let out = run(&args);

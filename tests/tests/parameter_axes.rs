@@ -6,8 +6,7 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use common::{root, rows, run, run_json, temp_file, Row};
-use parquet::record::Field;
+use common::{f64_of, root, rows, run, run_json, str_of, temp_file, Row};
 
 fn out_dir(name: &str) -> PathBuf {
     let out = std::env::temp_dir().join(format!("freeplay-e2e-axes-{}-{name}", std::process::id()));
@@ -31,20 +30,6 @@ fn sweep(spec: &Path, out: &Path, extra: &[&str]) -> String {
     let stderr = String::from_utf8_lossy(&result.stderr).into_owned();
     assert_eq!(result.status.code(), Some(0), "{stderr}");
     stderr
-}
-
-fn f64_of(row: &Row, name: &str) -> f64 {
-    match row.iter().find(|(k, _)| k == name) {
-        Some((_, Field::Double(v))) => *v,
-        other => panic!("column {name}: {other:?}"),
-    }
-}
-
-fn str_of(row: &Row, name: &str) -> String {
-    match row.iter().find(|(k, _)| k == name) {
-        Some((_, Field::Str(s))) => s.clone(),
-        other => panic!("column {name}: {other:?}"),
-    }
 }
 
 /// The seed's rigid K_α section over 20 pitch stiffnesses × 30 airspeeds, with the

@@ -158,6 +158,21 @@ pub fn png_size(path: &Path) -> (u32, u32) {
     (be(16), be(20))
 }
 
+/// `freeplay boundary` of the fold over K_α of the rigid K_α = 2400 section from its
+/// 160 m/s LCO, before the range and the options a test adds.
+#[allow(dead_code)]
+pub const FOLD_OVER_PITCH_STIFFNESS: [&str; 9] = [
+    "boundary",
+    "sweeps/models/rigid-ka2400.json",
+    "--from-run",
+    "160,5",
+    "--bifurcation",
+    "fold",
+    "--parameter",
+    "structure.pitch_stiffness",
+    "--range",
+];
+
 /// The rigid seed section with K_α = 1200 N·m/rad (the K_α = 800 model file, pitch
 /// stiffness changed; its `U G` orbit doubles at 160.566 m/s), written to a temporary file.
 #[allow(dead_code)]
@@ -288,6 +303,24 @@ pub fn read_run_file(path: &Path) -> RunFile {
 
 /// One row as (column, value) pairs.
 pub type Row = Vec<(String, Field)>;
+
+/// The double column `name` of `row`.
+#[allow(dead_code)]
+pub fn f64_of(row: &Row, name: &str) -> f64 {
+    match row.iter().find(|(k, _)| k == name) {
+        Some((_, Field::Double(v))) => *v,
+        other => panic!("column {name}: {other:?}"),
+    }
+}
+
+/// The string column `name` of `row`.
+#[allow(dead_code)]
+pub fn str_of(row: &Row, name: &str) -> String {
+    match row.iter().find(|(k, _)| k == name) {
+        Some((_, Field::Str(s))) => s.clone(),
+        other => panic!("column {name}: {other:?}"),
+    }
+}
 
 /// The `part-*.parquet` file names of `dir/table`, sorted.
 pub fn parts(dir: &Path, table: &str) -> Vec<String> {
