@@ -392,6 +392,9 @@ impl Walk<'_> {
         };
         let kind = watched(self.layout.condition);
         let Some((g, next)) = test_value(kind, self.model, self.layout, &border, y)? else {
+            // A singular bordered solve at this point: keep watching from the last
+            // point's value rather than ending the watch for the rest of the curve.
+            self.monitor = Some((border, before));
             return Ok(());
         };
         if g * before < 0.0 {
