@@ -7,6 +7,18 @@ use common::{run, run_json};
 
 const CONNER: &str = "sweeps/models/conner-1997.json";
 
+/// `continue` from the 15 m/s response (β₀/s = 2) over 14.8 … 15.2 m/s, 4 points.
+const FROM_RUN_15: [&str; 8] = [
+    "continue",
+    CONNER,
+    "--from-run",
+    "15,2",
+    "--speed-range",
+    "14.8:15.2",
+    "--max-points",
+    "4",
+];
+
 /// From the 15 m/s response (β₀/s = 2): the report says the switching DOF (`"dof":
 /// "flap"`) and names each point's amplitudes by it (`flap_amplitude_ratio`,
 /// `max_beta_ratio`, `min_beta_ratio`, no pitch keys); the start is the one-lap `U G L G`
@@ -14,16 +26,7 @@ const CONNER: &str = "sweeps/models/conner-1997.json";
 /// time domain to round-off); the table prints β.
 #[test]
 fn continue_follows_the_flap_lco_from_a_run() {
-    let args = [
-        "continue",
-        CONNER,
-        "--from-run",
-        "15,2",
-        "--speed-range",
-        "14.8:15.2",
-        "--max-points",
-        "4",
-    ];
+    let args = FROM_RUN_15;
     let mut json = args.to_vec();
     json.push("--json");
     let v = run_json(&json);
@@ -95,4 +98,61 @@ fn a_linear_flap_law_is_refused_naming_the_field() {
         assert_eq!(out.status.code(), Some(2), "{err}");
         assert!(err.contains(field), "{err}");
     }
+}
+
+/// A bifurcation spec's `"continuation"` on the flap section: once the sweep is complete its
+/// branch is in `DIR/branches/`, row for row that of `freeplay continue --output` with the
+/// same start, speed range and point budget (the same code): the flap's β in the pitch-named
+/// columns, `"dof": "flap"` in the footer's continuation JSON.
+#[test]
+fn a_bifurcation_spec_continues_the_flap_branch() {
+    let model = common::root().join(CONNER);
+    let spec = common::temp_file(
+        "flap-bif-cont.json",
+        &format!(
+            r#"{{"name": "flap-bif-cont", "model": {:?}, "kind": "bifurcation",
+                "velocity": {{"values": [14.8, 15.2]}}, "a0_ratio": {{"values": [2]}},
+                "duration": 2.0, "transient": 1.0,
+                "continuation": {{"from_run": [[15, 2]], "max_points": 4}}}}"#,
+            model.to_str().unwrap()
+        ),
+    );
+    let tmp =
+        std::env::temp_dir().join(format!("freeplay-e2e-flap-bif-cont-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    let (dir, by_hand) = (tmp.join("sweep"), tmp.join("continue"));
+    let out = run(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{log}");
+    assert!(log.contains("continuation: 1 branch(es)"), "{log}");
+    assert!(dir.join("_SUCCESS").exists());
+    let mut by_hand_args = FROM_RUN_15.to_vec();
+    by_hand_args.extend(["--output", by_hand.to_str().unwrap()]);
+    let out = run(&by_hand_args);
+    assert!(out.status.success());
+    let ours = common::rows(&dir, "branches");
+    assert!(ours.len() >= 2, "{} rows", ours.len());
+    assert_eq!(ours, common::rows(&by_hand, "branches"));
+    // The columns keep the pitch names; the footer's continuation JSON names the DOF.
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let file = std::fs::File::open(dir.join("branches/part-00000.parquet")).unwrap();
+    let reader = SerializedFileReader::new(file).unwrap();
+    let footer = reader
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .unwrap();
+    let continuation = footer
+        .iter()
+        .find(|kv| kv.key == "freeplay.continuation")
+        .and_then(|kv| kv.value.clone())
+        .unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&continuation).unwrap();
+    assert_eq!(summary["dof"], "flap", "{summary}");
+    let _ = std::fs::remove_dir_all(&tmp);
 }

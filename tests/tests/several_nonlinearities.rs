@@ -182,8 +182,9 @@ fn bad_initial_displacements_are_refused() {
 }
 
 /// The commands that support one nonlinearity refuse several (exit 2, naming
-/// `nonlinearities`), never running on the first alone; the linear analyses (all springs
-/// engaged) run.
+/// `nonlinearities`; a sweep's `continuation` naming it), never running on the first
+/// alone; the linear analyses (all springs engaged) run. (A sweep's map of several runs:
+/// `sweep_several.rs`.)
 #[test]
 fn one_nonlinearity_commands_refuse_several() {
     let model = both("several-refused.json", "");
@@ -205,7 +206,7 @@ fn one_nonlinearity_commands_refuse_several() {
     let spec = temp_file(
         "several-sweep.json",
         &format!(
-            r#"{{"name": "several", "model": "{m}", "kind": "map", "velocity": {{"values": [20.0]}}, "a0_ratio": {{"values": [2.0]}}}}"#
+            r#"{{"name": "several", "model": "{m}", "kind": "bifurcation", "velocity": {{"values": [20.0]}}, "a0_ratio": {{"values": [2.0]}}, "continuation": {{"from_run": [[20.0, 2.0]]}}}}"#
         ),
     );
     let out_dir = temp_file("several-sweep-out", "");
@@ -217,7 +218,7 @@ fn one_nonlinearity_commands_refuse_several() {
             "--out",
             out_dir.to_str().unwrap(),
         ],
-        "nonlinearities",
+        "continuation",
     );
     assert!(!out_dir.exists(), "nothing half-written");
     let modes = run_json(&["modes", m, "--json"]);

@@ -203,10 +203,21 @@ fn amplitudes(
     response: &Response,
     transient: f64,
 ) -> Vec<(NonlinearDof, DofAmplitude)> {
-    let sim = &response.simulation;
-    airfoil
-        .spec
-        .nonlinearity_list()
+    dof_amplitudes(&airfoil.spec, &response.simulation, transient)
+}
+
+/// Each nonlinearity of `spec` (in the model's order): its DOF's `max |x|` in
+/// `simulation` after `transient` (rad) and that over the DOF's own half-gap; a DOF the
+/// record has no sample of (a flap without a flap record, plunge) is left out. What
+/// `simulate --json` reports as `"amplitudes"` and a sweep's map as
+/// `amplitude_ratio_<dof>`.
+pub fn dof_amplitudes(
+    spec: &crate::ModelSpec,
+    simulation: &crate::simulate::Simulation,
+    transient: f64,
+) -> Vec<(NonlinearDof, DofAmplitude)> {
+    let sim = simulation;
+    spec.nonlinearity_list()
         .into_iter()
         .filter_map(|(dof, law)| {
             let max_abs = match dof {

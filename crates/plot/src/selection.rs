@@ -208,6 +208,7 @@ pub(crate) mod tests {
             class: Some(ResponseClass::Damped),
             period: None,
             pitch_amplitude_ratio: None,
+            amplitude_ratios: Vec::new(),
             frequency_hz: None,
             largest_lyapunov: None,
             status: Status::Ok,

@@ -361,6 +361,7 @@ mod tests {
             class: Some(class),
             period: Some(1),
             pitch_amplitude_ratio: Some(amp),
+            amplitude_ratios: Vec::new(),
             frequency_hz: Some(10.0),
             largest_lyapunov: None,
             status: Status::Ok,

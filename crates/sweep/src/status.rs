@@ -455,6 +455,7 @@ mod tests {
             class: None,
             period: None,
             pitch_amplitude_ratio: None,
+            amplitude_ratios: Vec::new(),
             frequency_hz: None,
             largest_lyapunov: None,
             status: crate::dataset::Status::Failed,

@@ -6,7 +6,7 @@ use std::path::Path;
 use freeplay_classify::ResponseClass;
 
 use super::column::{Column, ColumnType, Fields, Value};
-use super::table::{read_file, Record, Shape};
+use super::table::{read_file, Record, Shape, AMPLITUDE_PREFIX};
 use crate::error::SweepError;
 use crate::plan::Branch;
 
@@ -47,6 +47,10 @@ pub struct MapRow {
     pub period: Option<i32>,
     /// max |α|/s after the transient.
     pub pitch_amplitude_ratio: Option<f64>,
+    /// Each nonlinear DOF's `max |x|` after the transient over that DOF's own half-gap
+    /// (column `amplitude_ratio_<dof>`, [`Shape::amplitude_dofs`]'s order; `None` when
+    /// failed): only for a model with several nonlinearities or one off pitch, else empty.
+    pub amplitude_ratios: Vec<Option<f64>>,
     /// Dominant frequency, Hz (`None` at rest or diverged).
     pub frequency_hz: Option<f64>,
     /// Largest Lyapunov exponent, 1/s, when the classifier estimated it.
@@ -116,6 +120,15 @@ impl Record for MapRow {
             Column::optional("pitch_amplitude_ratio", Double, |r: &MapRow| {
                 Value::Double(r.pitch_amplitude_ratio)
             }),
+        ]);
+        columns.extend(shape.amplitude_dofs.iter().enumerate().map(|(i, dof)| {
+            Column::optional(
+                format!("{AMPLITUDE_PREFIX}{dof}"),
+                Double,
+                move |r: &MapRow| Value::Double(r.amplitude_ratios.get(i).copied().flatten()),
+            )
+        }));
+        columns.extend([
             Column::optional("frequency_hz", Double, |r: &MapRow| {
                 Value::Double(r.frequency_hz)
             }),
@@ -156,6 +169,11 @@ impl Record for MapRow {
             class,
             period: row.i32("period")?,
             pitch_amplitude_ratio: row.f64("pitch_amplitude_ratio")?,
+            amplitude_ratios: shape
+                .amplitude_dofs
+                .iter()
+                .map(|dof| row.f64(&format!("{AMPLITUDE_PREFIX}{dof}")))
+                .collect::<Result<_, _>>()?,
             frequency_hz: row.f64("frequency_hz")?,
             largest_lyapunov: row.f64("largest_lyapunov")?,
             status,

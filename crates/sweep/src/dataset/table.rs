@@ -20,7 +20,14 @@ pub struct Shape {
     pub axes: Vec<String>,
     /// The map table of a bifurcation sweep: a `branch` column.
     pub with_branch: bool,
+    /// The map table of a model with several nonlinearities or one off pitch: one
+    /// `amplitude_ratio_<dof>` column per nonlinear DOF (`pitch`, `flap`), in the model's
+    /// order; empty for a pitch-only model (whose table is as before).
+    pub amplitude_dofs: Vec<String>,
 }
+
+/// The prefix of a map table's per-DOF amplitude columns ([`Shape::amplitude_dofs`]).
+pub const AMPLITUDE_PREFIX: &str = "amplitude_ratio_";
 
 /// A row type of one table: its columns, in file order, and how a read row becomes one.
 ///
@@ -167,9 +174,18 @@ pub fn read_file<R: Record>(path: &Path) -> Result<Table<R>, SweepError> {
         .columns()
         .iter()
         .any(|c| c.name() == "branch");
+    let amplitude_dofs = reader
+        .metadata()
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .iter()
+        .filter_map(|c| c.name().strip_prefix(AMPLITUDE_PREFIX).map(String::from))
+        .collect();
     let shape = Shape {
         axes: axes.clone(),
         with_branch,
+        amplitude_dofs,
     };
     let mut rows = Vec::new();
     for record in reader.get_row_iter(None).map_err(&parquet)? {

@@ -30,6 +30,7 @@ fn derived_schemas_are_the_published_ones() {
     let shape = Shape {
         axes: vec!["structure.pitch_stiffness".into()],
         with_branch: true,
+        ..Shape::default()
     };
     let map = "message map {
   REQUIRED DOUBLE velocity;
@@ -165,6 +166,7 @@ fn row(i: usize) -> MapRow {
         class: (i != 1).then_some(ResponseClass::Lco),
         period: (i == 2).then_some(2),
         pitch_amplitude_ratio: Some(2.5),
+        amplitude_ratios: Vec::new(),
         frequency_hz: (i != 1).then_some(20.0),
         largest_lyapunov: None,
         status: if i == 1 { Status::Failed } else { Status::Ok },
@@ -242,6 +244,7 @@ fn axes_and_branches_round_trip() {
             "freeplay.preload".into(),
         ],
         with_branch: true,
+        amplitude_dofs: vec!["flap".into(), "pitch".into()],
     };
     let meta = vec![(
         keys::AXES.to_string(),
@@ -251,6 +254,8 @@ fn axes_and_branches_round_trip() {
         .map(|i| MapRow {
             parameters: vec![800.0 + i as f64, 0.5],
             branch: Some(Branch::Up),
+            // The per-DOF amplitudes back in the shape's order, null where failed.
+            amplitude_ratios: vec![(i != 1).then_some(3.5 + i as f64), (i != 1).then_some(0.25)],
             ..row(i)
         })
         .collect();

@@ -181,6 +181,7 @@ pub fn verify_part(
     let shape = Shape {
         axes: sweep.axes.iter().map(|a| a.path.clone()).collect(),
         with_branch: sweep.spec.kind == Kind::Bifurcation,
+        amplitude_dofs: sweep.amplitude_dofs(),
     };
     let schema = reader.metadata().file_metadata().schema_descr_ptr();
     drop(reader);

@@ -43,6 +43,7 @@ impl<'a> ChunkWriter<'a> {
             shape: Shape {
                 axes,
                 with_branch: sweep.spec.kind == Kind::Bifurcation,
+                amplitude_dofs: sweep.amplitude_dofs(),
             },
         })
     }

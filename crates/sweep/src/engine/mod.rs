@@ -243,6 +243,7 @@ pub fn run(
         aero,
         bifurcation: sweep.spec.kind == Kind::Bifurcation,
         faults: &options.faults,
+        amplitudes: !sweep.amplitude_dofs().is_empty(),
     };
     let writer = ChunkWriter::new(out, sweep, all.len())?;
     let counts = Mutex::new(skipped_counts);

@@ -10,7 +10,7 @@ use freeplay_classify::ResponseClass;
 use freeplay_core::family::ModelFamily;
 use freeplay_core::model::MachSpec;
 use freeplay_core::response::{reference_angle, respond, respond_from, Response};
-use freeplay_core::run::displaced_start;
+use freeplay_core::run::{displaced_start, dof_amplitudes};
 use freeplay_core::simulate::SimulationError;
 use freeplay_core::statespace::StateSpace;
 use freeplay_core::Airfoil;
@@ -106,8 +106,15 @@ impl<'a> Aero<'a> {
                         velocity: u,
                         source,
                     })?;
-                airfoil
-                    .system_with(&rfa, u, &model.freeplay_law())
+                // Every nonlinearity of the variant's model: the classified one switched by
+                // the structure, the others as secondary springs (as `freeplay simulate`;
+                // with one, `Airfoil::system_with`'s system bit for bit).
+                let secondary: Vec<_> = model
+                    .secondary_nonlinearities()
+                    .into_iter()
+                    .map(|(dof, law)| (dof, law.law()))
+                    .collect();
+                StateSpace::with_laws(&airfoil, &rfa, u, &model.freeplay_law(), &secondary)
                     .map(Arc::new)
                     .map_err(|source| SetupError::StateSpace {
                         velocity: u,
@@ -130,6 +137,8 @@ pub(super) struct Runner<'a> {
     pub(super) aero: Aero<'a>,
     pub(super) bifurcation: bool,
     pub(super) faults: &'a Faults,
+    /// [`Sweep::amplitude_dofs`]: whether rows carry per-DOF amplitudes.
+    pub(super) amplitudes: bool,
 }
 
 impl Runner<'_> {
@@ -220,6 +229,11 @@ impl Runner<'_> {
             class: None,
             period: None,
             pitch_amplitude_ratio: None,
+            amplitude_ratios: if self.amplitudes {
+                vec![None; sweep.amplitude_dofs().len()]
+            } else {
+                Vec::new()
+            },
             frequency_hz: None,
             largest_lyapunov: None,
             status: Status::Failed,
@@ -267,6 +281,24 @@ impl Runner<'_> {
             "pitch_amplitude_ratio",
             &mut bad,
         );
+        if self.amplitudes {
+            // Each nonlinear DOF's max |x| over its own half-gap (the variant's gaps).
+            let model = &sweep.variants[point.variant].model;
+            let found = dof_amplitudes(model, &response.simulation, sweep.options.transient);
+            for (slot, (dof, _)) in row
+                .amplitude_ratios
+                .iter_mut()
+                .zip(model.nonlinearity_list())
+            {
+                *slot = found.iter().find(|(d, _)| *d == dof).and_then(|(_, a)| {
+                    finite(
+                        a.ratio,
+                        &format!("amplitude_ratio_{}", dof.name()),
+                        &mut bad,
+                    )
+                });
+            }
+        }
         row.frequency_hz = response
             .frequency_hz
             .and_then(|f| finite(f, "frequency_hz", &mut bad));

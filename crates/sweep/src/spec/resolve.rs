@@ -69,6 +69,18 @@ pub struct Sweep {
 }
 
 impl Sweep {
+    /// The map table's per-DOF amplitude columns ([`crate::dataset::Shape::amplitude_dofs`]):
+    /// each nonlinear DOF's name in the model's order for a model with several
+    /// nonlinearities or one off pitch; empty for a pitch-only model (its table as before).
+    pub fn amplitude_dofs(&self) -> Vec<String> {
+        let list = self.model.nonlinearity_list();
+        if list.len() > 1 || list.iter().any(|(dof, _)| *dof != NonlinearDof::Pitch) {
+            list.iter().map(|(dof, _)| dof.name().to_string()).collect()
+        } else {
+            Vec::new()
+        }
+    }
+
     /// Read and resolve the spec file at `path` (a relative `model` path is relative to
     /// the spec file's directory).
     pub fn load(path: &Path) -> Result<Sweep, SweepError> {
@@ -221,8 +233,6 @@ impl Sweep {
         if let Some(c) = &spec.continuation {
             c.validate(&spec, &model, &velocities)?;
         }
-        // Several nonlinearities are simulated by `freeplay simulate` only.
-        model.require_one_nonlinearity("a sweep")?;
         if spec.initial_dof == Some(NonlinearDof::Flap)
             && !matches!(model.structure, StructureSpec::TypicalSectionFlap(_))
         {

@@ -23,11 +23,21 @@ impl ContinuationSpec {
                 "continues the branches of one model: not with \"axes\"".into(),
             ));
         }
-        if model.freeplay.is_none() {
-            return Err(bad(
-                "",
-                "the model has no \"freeplay\" (continuation follows freeplay limit cycles)".into(),
-            ));
+        // One nonlinearity, on pitch or a flap hinge (the branch's rows are that DOF's).
+        match model.nonlinearity_list().len() {
+            0 => {
+                return Err(bad(
+                    "",
+                    "the model has no \"freeplay\" (continuation follows freeplay limit cycles)".into(),
+                ))
+            }
+            1 => {}
+            n => {
+                return Err(bad(
+                    "",
+                    format!("the model has {n} \"nonlinearities\": continuation follows one nonlinearity for now"),
+                ))
+            }
         }
         if self.from_run.is_empty() && self.from_df.is_empty() {
             return Err(bad(
