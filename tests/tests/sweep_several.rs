@@ -91,7 +91,7 @@ fn simulate(model: &str, velocity: f64, start: [&str; 2]) -> serde_json::Value {
 /// frequency and switch count bit for bit, each DOF's amplitude ratio and
 /// `pitch_amplitude_ratio` to the 1 ulp of reading the JSON back ([`ULP`]); the map has
 /// `amplitude_ratio_flap` and `amplitude_ratio_pitch` in the model's order. One thread, two
-/// threads, and two shards into one directory give the same rows.
+/// threads, and two shards into one directory give the same rows; `--dry-run` runs.
 #[test]
 fn a_sweep_runs_every_nonlinearity_deterministically() {
     let model = both_model();
@@ -102,6 +102,10 @@ fn a_sweep_runs_every_nonlinearity_deterministically() {
         out_dir("several-sharded"),
     );
     let spec = spec.to_str().unwrap();
+    // The dry run's calibration points run the same system (nothing written).
+    let dry = out_dir("several-dry");
+    sweep_with(spec, &dry, &["--dry-run"]);
+    assert!(!dry.exists());
     sweep_with(spec, &one, &["--threads", "1"]);
     sweep_with(spec, &two, &["--threads", "2"]);
     for shard in ["0/2", "1/2"] {

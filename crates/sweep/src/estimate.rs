@@ -51,9 +51,9 @@ pub fn estimate(sweep: &Sweep) -> Result<Estimate, ModelError> {
     let start = Instant::now();
     for &(vi, ai) in &picks {
         let u = sweep.velocities[vi];
-        let ss = sweep
-            .airfoil
-            .system_with(&rfa, u, &sweep.model.freeplay_law())?;
+        // Every nonlinearity of the model, as the points run it (the airfoil is the
+        // model's: with one nonlinearity `system_with`'s system).
+        let ss = sweep.airfoil.response_system_with(&rfa, u)?;
         // A failing point costs its time too; the estimate does not need its result.
         let _ = respond(&sweep.airfoil, &ss, sweep.a0_ratios[ai], &sweep.options);
     }

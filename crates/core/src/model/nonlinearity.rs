@@ -3,8 +3,9 @@
 //! the shorthand for one on pitch. `"classify_dof"` names the nonlinearity whose spring the
 //! structure switches (the fictitious-mass basis is built for it) and whose response is
 //! classified: by default the first. The others switch in the state space as secondary
-//! springs ([`crate::statespace::SecondarySpring`]); the paths that support one only refuse
-//! several ([`ModelSpec::require_one_nonlinearity`]).
+//! springs ([`crate::statespace::SecondarySpring`]): the time response (`simulate`, a
+//! sweep's map) runs them all; the paths that support one only refuse several
+//! ([`ModelSpec::require_one_nonlinearity`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -104,7 +105,7 @@ impl ModelSpec {
             0 | 1 => Ok(()),
             n => Err(ModelError::invalid(
                 "nonlinearities",
-                format!("has {n} entries: {what} supports one nonlinearity for now (several are simulated by `freeplay simulate` only)"),
+                format!("has {n} entries: {what} supports one nonlinearity for now (several are run by `freeplay simulate` and a sweep's map)"),
             )),
         }
     }
