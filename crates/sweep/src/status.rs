@@ -483,6 +483,51 @@ mod tests {
         std::fs::remove_dir_all(&out).unwrap();
     }
 
+    /// A flap model's map chunk written before the `amplitude_ratio_<dof>` columns (the
+    /// same rows and metadata without them, as session 10's datasets are) still verifies:
+    /// `--finalize` completes, while a chunk missing another column is damaged.
+    #[test]
+    fn a_flap_chunk_without_the_amplitude_columns_stays_valid() {
+        let model = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../sweeps/models/conner-1997.json"
+        );
+        let text = format!(
+            r#"{{"name": "flap-status", "model": {model:?}, "velocity": {{"values": [12, 16]}},
+               "a0_ratio": {{"values": [2]}}, "duration": 0.5, "transient": 0.25,
+               "chunk_size": 1}}"#
+        );
+        let sweep = Sweep::from_json(&text, Path::new(".")).unwrap();
+        assert_eq!(sweep.amplitude_dofs(), ["flap"]);
+        let out = dir("flap-columns");
+        run_whole(&sweep, &out, crate::Faults::default());
+        std::fs::remove_file(out.join("_SUCCESS")).unwrap();
+        let path = part_path(&out, "map", 0);
+        let (kv, _) = crate::dataset::read_footer(&path).unwrap();
+        let metadata: Vec<(String, String)> = kv.into_iter().collect();
+        let mut rows = crate::dataset::read_file::<MapRow>(&path).unwrap().rows;
+        assert_eq!(rows[0].amplitude_ratios.len(), 1);
+        rows[0].amplitude_ratios.clear();
+        crate::dataset::write_file(&path, &rows, &Default::default(), &metadata).unwrap();
+        assert!(finalize(&out, &sweep).unwrap().complete());
+        // Without the flap's column and with a stray one: not this sweep's schema.
+        std::fs::remove_file(out.join("_SUCCESS")).unwrap();
+        let stray = crate::dataset::Shape {
+            amplitude_dofs: vec!["pitch".into()],
+            ..Default::default()
+        };
+        rows[0].amplitude_ratios = vec![Some(1.0)];
+        crate::dataset::write_file(&path, &rows, &stray, &metadata).unwrap();
+        let status = finalize(&out, &sweep).unwrap();
+        assert_eq!(
+            status.damaged_chunks.len(),
+            1,
+            "{:?}",
+            status.damaged_chunks
+        );
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+
     /// A bifurcation dataset has two tables: a chunk whose map file is there but whose
     /// bifurcation file is not is missing, and finalize waits for it.
     #[test]

@@ -187,8 +187,17 @@ pub fn verify_part(
     drop(reader);
     let points = chunk_points(sweep, chunk);
     if table == MapRow::TABLE {
+        // A flap model's chunk written before the per-DOF amplitude columns existed (the
+        // same rows without them) stays valid: old datasets resume, compare and plot.
+        let before = Shape {
+            amplitude_dofs: Vec::new(),
+            ..shape.clone()
+        };
         if let Err(why) = check_schema::<MapRow>(&schema, &shape) {
-            return Ok(Err(why));
+            if shape.amplitude_dofs.is_empty() || check_schema::<MapRow>(&schema, &before).is_err()
+            {
+                return Ok(Err(why));
+            }
         }
         let rows = match read_file::<MapRow>(path) {
             Ok(t) => t.rows,
