@@ -1,13 +1,16 @@
 //! The assembled airfoil: structure, fictitious-mass basis and aerodynamics of one model.
 
+use std::sync::Arc;
+
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use crate::aero::rfa::{default_reduced_frequencies, RationalApproximation, RfaOptions};
 use crate::aero::AeroModel;
+use crate::convergence::ModeConvergence;
 use crate::error::ModelError;
 use crate::flutter::AeroTable;
-use crate::model::{LiftDeficiency, MachSpec, ModelSpec};
+use crate::model::{LiftDeficiency, MachSpec, ModeCount, ModelSpec};
 use crate::structure::{FictitiousMassBasis, StructuralModel};
 
 /// Everything built from one model file.
@@ -17,28 +20,74 @@ pub struct Airfoil {
     pub spec: ModelSpec,
     /// Full-order structure.
     pub structure: StructuralModel,
-    /// Fictitious-mass basis φ_b (`reduction.modes` modes).
+    /// Fictitious-mass basis φ_b (`reduction.modes` modes, or the count chosen for
+    /// `"converged"`).
     pub basis: FictitiousMassBasis,
     /// Aerodynamics.
     pub aero: AeroModel,
+    /// The modal-convergence search that chose the basis's count, when `reduction.modes`
+    /// is `"converged"` on a model with a fictitious-mass truncation (the flexible strip;
+    /// [`crate::convergence`]).
+    pub convergence: Option<Arc<ModeConvergence>>,
 }
 
 impl Airfoil {
-    /// Build and validate.
+    /// Build and validate. With `reduction.modes = "converged"` on a flexible strip the
+    /// count is chosen by [`crate::convergence::cached`] (searched once per model for
+    /// the process); on the other kinds, which keep every DOF, it is their DOF count.
     pub fn new(spec: &ModelSpec) -> Result<Airfoil, ModelError> {
         let structure = StructuralModel::from_spec(spec)?;
-        let basis = FictitiousMassBasis::new(
-            &structure,
-            spec.reduction.modes,
-            spec.reduction.fictitious_inertia_ratio,
-        )?;
         let aero = AeroModel::new(spec, &structure)?;
+        let (modes, convergence) = match spec.reduction.modes {
+            ModeCount::Count(n) => (n, None),
+            ModeCount::Converged if crate::convergence::truncates(structure.kind) => {
+                let c = crate::convergence::cached(spec, &structure, &aero)?;
+                (c.modes_used, Some(c))
+            }
+            ModeCount::Converged => (structure.dofs(), None),
+        };
+        Airfoil::assemble(spec, structure, aero, modes, convergence)
+    }
+
+    /// The airfoil of `spec` on the already built `structure` and `aero` with a basis of
+    /// `modes` fictitious-mass modes (clamped to the DOF count).
+    pub(crate) fn assemble(
+        spec: &ModelSpec,
+        structure: StructuralModel,
+        aero: AeroModel,
+        modes: usize,
+        convergence: Option<Arc<ModeConvergence>>,
+    ) -> Result<Airfoil, ModelError> {
+        let basis =
+            FictitiousMassBasis::new(&structure, modes, spec.reduction.fictitious_inertia_ratio)?;
         Ok(Airfoil {
             spec: spec.clone(),
             structure,
             basis,
             aero,
+            convergence,
         })
+    }
+
+    /// The same airfoil with `modes` fictitious-mass modes (clamped to the DOF count; the
+    /// spec's `reduction.modes` set to it), e.g. to check a result against twice the modes.
+    pub fn with_modes(&self, modes: usize) -> Result<Airfoil, ModelError> {
+        let mut spec = self.spec.clone();
+        spec.reduction.modes = ModeCount::Count(modes);
+        Airfoil::assemble(
+            &spec,
+            self.structure.clone(),
+            self.aero.clone(),
+            modes,
+            None,
+        )
+    }
+
+    /// The number of fictitious-mass modes used where the model truncates its structure
+    /// (the flexible strip), `None` for the kinds that keep every DOF: the `modes_used` of
+    /// the JSON outputs.
+    pub fn modes_used(&self) -> Option<usize> {
+        crate::convergence::truncates(self.structure.kind).then(|| self.basis.len())
     }
 
     /// The same airfoil with a complete basis (every DOF kept: the full-order model, no

@@ -17,6 +17,7 @@
 pub mod aero;
 pub mod airfoil;
 pub mod continuation;
+pub mod convergence;
 pub mod error;
 pub mod export;
 pub mod family;

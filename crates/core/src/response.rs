@@ -745,14 +745,15 @@ mod tests {
     /// Poincaré sections repeat after 5 crossings, not 1, within 2 % of peak-to-peak) that
     /// is gone with 8 modes, which give the symmetric period-1 LCO of the full model.
     /// Required: 6 vs 8 modes within 0.1 % (measured 0.025 %), 4 vs 8 within 5 % (3.1 %),
-    /// and the 8-mode class LCO. The seed's 4 modes classify this point as periodic; the
-    /// default stays the seed's, and docs/validation.md tells users to check convergence.
+    /// and the 8-mode class LCO. The seed's 4 modes classify this point as periodic: the
+    /// shipped model files keep the seed's 4, and a model without `reduction.modes` gets
+    /// `"converged"` (`crate::convergence`; its must-show tests in `convergence_tests`).
     #[test]
     fn flexible_ka2400_nonlinear_response_converges_with_modes() {
         let text = crate::test_support::model_text("flexible-ka2400");
         let response = |modes: usize| {
             let mut spec = ModelSpec::from_json(&text).unwrap();
-            spec.reduction.modes = modes;
+            spec.reduction.modes = modes.into();
             let airfoil = Airfoil::new(&spec).unwrap();
             respond(
                 &airfoil,

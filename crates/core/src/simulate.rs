@@ -848,7 +848,7 @@ mod validation {
         };
         let with_modes = |modes: usize| {
             let mut spec = reduced.spec.clone();
-            spec.reduction.modes = modes;
+            spec.reduction.modes = modes.into();
             Airfoil::new(&spec).unwrap()
         };
         for (gap, tolerance) in [(0.0, 0.01), (s, 0.05)] {

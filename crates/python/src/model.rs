@@ -96,7 +96,8 @@ impl Model {
         let f = compute(py, || {
             let model =
                 StructuralModel::from_spec(&self.spec).map_err(|e| Error::model(None, e))?;
-            NaturalFrequencies::new(&model, &self.spec.reduction)
+            freeplay_core::convergence::modes_for(&self.spec, &model)
+                .and_then(|modes| NaturalFrequencies::new(&model, modes, &self.spec.reduction))
                 .map_err(|e| Error::model(Some(&self.label), e))
         })?;
         to_python(py, &f)

@@ -22,7 +22,8 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<()> {
     let spec = read_model(&args.model)?;
     let model = StructuralModel::from_spec(&spec)?;
-    let f = NaturalFrequencies::new(&model, &spec.reduction)?;
+    let modes = freeplay_core::convergence::modes_for(&spec, &model)?;
+    let f = NaturalFrequencies::new(&model, modes, &spec.reduction)?;
     if args.json {
         println!("{}", serde_json::to_string(&f)?);
         return Ok(());

@@ -50,8 +50,9 @@ pub struct PkOptions {
     pub max_reduced_velocity: f64,
     /// Number of speeds of the default range.
     pub speed_steps: usize,
-    /// Modes tracked (lowest first); `None`: `reduction.modes` of the model (at most the
-    /// number of coordinates).
+    /// Modes tracked (lowest first); `None`: the airfoil's fictitious-mass modes
+    /// (`reduction.modes`, or the count chosen for `"converged"`; at most the number of
+    /// coordinates).
     pub modes: Option<usize>,
     /// Structural damping model.
     pub damping: PkDamping,
@@ -405,7 +406,7 @@ pub fn pk_at_mach(
     let modes = system.natural_modes()?;
     let tracked = options
         .modes
-        .unwrap_or(system.airfoil.spec.reduction.modes)
+        .unwrap_or(system.airfoil.basis.len())
         .min(system.dofs())
         .max(1);
     // Largest k of the sweep: the highest tracked mode at the lowest speed, with margin.

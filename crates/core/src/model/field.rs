@@ -197,7 +197,7 @@ mod tests {
         };
         assert_eq!(strip.elements, Some(16));
         let m = m.with_field("reduction.modes", 6.0).unwrap();
-        assert_eq!(m.reduction.modes, 6);
+        assert_eq!(m.reduction.modes, crate::model::ModeCount::Count(6));
         let e = model("flexible-ka2400")
             .with_field("structure.elements", 4.5)
             .unwrap_err();

@@ -351,9 +351,22 @@ impl FreeplaySpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReductionSpec {
-    /// Number of fictitious-mass modes kept (seed: 4). Default 4.
-    #[serde(default = "default_modes")]
-    pub modes: usize,
+    /// Fictitious-mass modes kept: a count (the seed's files: 4), or `"converged"`, the
+    /// default: the count chosen by [`crate::convergence`] (raised until the linear flutter
+    /// and divergence speeds and the describing-function LCO speeds change by less than
+    /// `tolerance`). A model without a fictitious-mass truncation (rigid strip, typical
+    /// sections: every DOF is kept) is the same either way. Absent from the serialized
+    /// model when `"converged"`.
+    #[serde(default, skip_serializing_if = "ModeCount::is_converged")]
+    pub modes: ModeCount,
+    /// Relative tolerance of `"converged"` modes: the largest relative change between
+    /// successive counts that stops the search. Default 1e-3 (0.1 %); absent from the
+    /// serialized model when the default.
+    #[serde(
+        default = "default_modes_tolerance",
+        skip_serializing_if = "is_default_modes_tolerance"
+    )]
+    pub tolerance: f64,
     /// Number of lag roots of the Roger approximation (seed: 4). Default 4.
     #[serde(default = "default_lag_roots")]
     pub lag_roots: usize,
@@ -366,8 +379,75 @@ pub struct ReductionSpec {
     pub reduced_frequencies: Option<Vec<f64>>,
 }
 
-fn default_modes() -> usize {
-    4
+/// `reduction.modes`: a number of fictitious-mass modes, or `"converged"` (JSON: an
+/// integer, or that string).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ModeCount {
+    /// This many modes (at most the model's DOF count is used).
+    Count(usize),
+    /// The count chosen by the convergence search ([`crate::convergence`]).
+    #[default]
+    Converged,
+}
+
+impl ModeCount {
+    /// Whether this is `"converged"`.
+    pub fn is_converged(&self) -> bool {
+        *self == ModeCount::Converged
+    }
+
+    /// The count, `None` for `"converged"`.
+    pub fn count(&self) -> Option<usize> {
+        match self {
+            ModeCount::Count(n) => Some(*n),
+            ModeCount::Converged => None,
+        }
+    }
+}
+
+impl From<usize> for ModeCount {
+    fn from(n: usize) -> ModeCount {
+        ModeCount::Count(n)
+    }
+}
+
+impl Serialize for ModeCount {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            ModeCount::Count(n) => serializer.serialize_u64(*n as u64),
+            ModeCount::Converged => serializer.serialize_str("converged"),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ModeCount {
+    fn deserialize<D: serde::Deserializer<'de>>(de: D) -> Result<ModeCount, D::Error> {
+        struct Count;
+        impl serde::de::Visitor<'_> for Count {
+            type Value = ModeCount;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a number of modes (an integer >= 2) or \"converged\"")
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<ModeCount, E> {
+                // Larger than the address space: as many as the model has (clamped).
+                Ok(ModeCount::Count(usize::try_from(v).unwrap_or(usize::MAX)))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<ModeCount, E> {
+                match v {
+                    "converged" => Ok(ModeCount::Converged),
+                    other => Err(E::invalid_value(serde::de::Unexpected::Str(other), &self)),
+                }
+            }
+        }
+        de.deserialize_any(Count)
+    }
+}
+
+fn default_modes_tolerance() -> f64 {
+    1e-3
+}
+fn is_default_modes_tolerance(v: &f64) -> bool {
+    *v == default_modes_tolerance()
 }
 fn default_lag_roots() -> usize {
     4
@@ -379,7 +459,8 @@ fn default_fictitious_inertia_ratio() -> f64 {
 impl Default for ReductionSpec {
     fn default() -> Self {
         ReductionSpec {
-            modes: default_modes(),
+            modes: ModeCount::default(),
+            tolerance: default_modes_tolerance(),
             lag_roots: default_lag_roots(),
             fictitious_inertia_ratio: default_fictitious_inertia_ratio(),
             reduced_frequencies: None,

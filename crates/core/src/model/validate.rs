@@ -148,10 +148,19 @@ impl AeroSpec {
 
 impl ReductionSpec {
     fn validate(&self) -> Result<(), ModelError> {
-        if self.modes < 2 {
+        if let Some(modes) = self.modes.count().filter(|&n| n < 2) {
             return Err(ModelError::invalid(
                 "reduction.modes",
-                format!("must be >= 2, got {}", self.modes),
+                format!("must be >= 2 or \"converged\", got {modes}"),
+            ));
+        }
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(ModelError::invalid(
+                "reduction.tolerance",
+                format!(
+                    "must be in (0, 1) (a relative change), got {}",
+                    self.tolerance
+                ),
             ));
         }
         if self.lag_roots > 12 {
@@ -300,11 +309,69 @@ mod tests {
         let m = ModelSpec::from_json(SEED).unwrap();
         assert_eq!(m.aero.aspect_ratio, 20.0);
         assert_eq!(m.aero.chordwise_boxes, 10);
-        assert_eq!(m.reduction.modes, 4);
+        assert_eq!(m.reduction.modes, ModeCount::Count(4));
         assert!((m.gap_rad() - 0.5f64.to_radians()).abs() < 1e-15);
         // Round trip through serde keeps the model.
         let again = ModelSpec::from_json(&serde_json::to_string(&m).unwrap()).unwrap();
         assert_eq!(again, m);
+    }
+
+    /// `reduction.modes` is a count or `"converged"`, the default when absent; the
+    /// serialized model leaves out `"converged"` and the default tolerance, so a model
+    /// reads back the same; mistakes name `reduction.modes` / `reduction.tolerance`.
+    #[test]
+    fn modes_take_a_count_or_converged() {
+        let converged = SEED.replace(r#""modes": 4"#, r#""modes": "converged""#);
+        let absent = SEED.replace(r#""modes": 4, "#, "");
+        for text in [&converged, &absent] {
+            let m = ModelSpec::from_json(text).unwrap();
+            assert_eq!(m.reduction.modes, ModeCount::Converged);
+            assert_eq!(m.reduction.tolerance, 1e-3);
+            let json = serde_json::to_string(&m).unwrap();
+            assert!(
+                !json.contains("modes") && !json.contains("tolerance"),
+                "{json}"
+            );
+            assert_eq!(ModelSpec::from_json(&json).unwrap(), m);
+        }
+        let m =
+            ModelSpec::from_json(&SEED.replace(r#""modes": 4"#, r#""tolerance": 1e-4"#)).unwrap();
+        assert_eq!(m.reduction.tolerance, 1e-4);
+        let json = serde_json::to_string(&ModelSpec::from_json(SEED).unwrap()).unwrap();
+        assert!(json.contains(r#""modes":4"#), "{json}");
+        for (to, needle) in [
+            (
+                r#""modes": "many""#,
+                r#"reduction.modes: invalid value: string "many", expected a number of modes (an integer >= 2) or "converged""#,
+            ),
+            (
+                r#""modes": 4.5"#,
+                "reduction.modes: invalid type: floating point `4.5`",
+            ),
+            (
+                r#""modes": -1"#,
+                "reduction.modes: invalid type: integer `-1`",
+            ),
+            (
+                r#""modes": 0"#,
+                r#"reduction.modes must be >= 2 or "converged", got 0"#,
+            ),
+            (
+                r#""modes": 4, "tolerance": 0"#,
+                "reduction.tolerance must be in (0, 1)",
+            ),
+            (
+                r#""modes": 4, "tolerance": 2"#,
+                "reduction.tolerance must be in (0, 1)",
+            ),
+            (
+                r#""modes": 4, "tolerance": "tight""#,
+                "reduction.tolerance: invalid type",
+            ),
+        ] {
+            let e = err(&SEED.replace(r#""modes": 4"#, to));
+            assert!(e.contains(needle), "expected `{needle}` in `{e}`");
+        }
     }
 
     #[test]

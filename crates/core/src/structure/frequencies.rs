@@ -49,14 +49,15 @@ pub struct NaturalFrequencies {
 }
 
 impl NaturalFrequencies {
-    /// The frequencies of `model` with the fictitious-mass basis of `reduction`.
+    /// The frequencies of `model` with the fictitious-mass basis of `modes` modes (e.g.
+    /// [`crate::convergence::modes_for`]) and the fictitious inertia of `reduction`.
     pub fn new(
         model: &StructuralModel,
+        modes: usize,
         reduction: &ReductionSpec,
     ) -> Result<NaturalFrequencies, ModelError> {
         let full = model.linear_modes()?;
-        let basis =
-            FictitiousMassBasis::new(model, reduction.modes, reduction.fictitious_inertia_ratio)?;
+        let basis = FictitiousMassBasis::new(model, modes, reduction.fictitious_inertia_ratio)?;
         let reduced = basis.linear_frequencies(model)?;
         let uncoupled = model.uncoupled_frequencies();
         let hz = |w: &f64| w / TAU;
