@@ -9,6 +9,7 @@
 
 mod commands;
 mod input;
+mod modes_used;
 mod report;
 mod spinner;
 

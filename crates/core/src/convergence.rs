@@ -194,6 +194,31 @@ pub fn modes_for(spec: &ModelSpec, structure: &StructuralModel) -> Result<usize,
     }
 }
 
+/// The `modes_used` of the JSON outputs: the fictitious-mass modes of `spec`'s airfoil
+/// where the structure truncates (the flexible strip; [`modes_for`], clamped to the DOFs),
+/// `None` for the kinds that keep every DOF.
+pub fn modes_used(spec: &ModelSpec) -> Result<Option<usize>, ModelError> {
+    let structure = StructuralModel::from_spec(spec)?;
+    if !truncates(structure.kind) {
+        return Ok(None);
+    }
+    Ok(Some(modes_for(spec, &structure)?.min(structure.dofs())))
+}
+
+/// `spec` with `"converged"` modes replaced by the count chosen for it (unchanged when it
+/// gives a count, or keeps every DOF): the one count of a family of models derived from
+/// `spec` (a study's or a sweep's values of a model field), resolved once for the base
+/// model so that every member has the same basis.
+pub fn pinned(spec: &ModelSpec) -> Result<ModelSpec, ModelError> {
+    let mut pinned = spec.clone();
+    if spec.reduction.modes.is_converged() {
+        if let Some(n) = modes_used(spec)? {
+            pinned.reduction.modes = crate::model::ModeCount::Count(n);
+        }
+    }
+    Ok(pinned)
+}
+
 /// The quantities of one count.
 fn step_at(
     airfoil: &Airfoil,

@@ -179,7 +179,11 @@ pub fn run(args: &Args) -> Result<()> {
     let analysis = flutter_analysis(&system, &AeroTable::new(), &options)
         .map_err(|e| model_error(&args.model, e))?;
     if args.json {
-        println!("{}", serde_json::to_string(&analysis)?);
+        let modes_used = airfoil.modes_used().map(|n| match args.order {
+            OrderArg::Full => airfoil.structure.dofs(),
+            OrderArg::Reduced => n,
+        });
+        println!("{}", crate::modes_used::line(&analysis, modes_used)?);
         return Ok(());
     }
     let method = match analysis.method() {

@@ -79,7 +79,10 @@ pub fn run(args: &Args) -> Result<()> {
         !args.no_refine,
     )?;
     if args.json {
-        println!("{}", serde_json::to_string(&study)?);
+        let spec = read_model(&args.model)?;
+        let modes_used = crate::modes_used::of_model(&spec, args.order)
+            .map_err(|e| model_error(&args.model, e))?;
+        println!("{}", crate::modes_used::line(&study, modes_used)?);
         return Ok(());
     }
     let Study {

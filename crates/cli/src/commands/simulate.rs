@@ -233,7 +233,10 @@ pub fn run(args: &Args) -> Result<()> {
     if args.json {
         // A flap or several nonlinearities: each nonlinear DOF's amplitude beside the rest
         // (the key only for those models).
-        return crate::print_sorted_json(&outcome.report()?);
+        return crate::print_sorted_json(&crate::modes_used::sorted(
+            &outcome.report()?,
+            airfoil.modes_used(),
+        )?);
     }
     println!(
         "U = {} m/s, α₀/s = {}: stop {stop} at t = {:.4} s; max|α|/s after {} s = {:.4}; frequency {}",

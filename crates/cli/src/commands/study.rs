@@ -60,6 +60,9 @@ pub fn study(input: &StudyInput) -> Result<ParameterStudy> {
         ))
         .into());
     }
+    // One count of "converged" modes for every value (the base model's).
+    let spec =
+        freeplay_core::convergence::pinned(&spec).map_err(|e| model_error(&args.model, e))?;
     let values = linear_values(start, stop, count);
     // Validate every value up front so a bad one is an input error naming the option.
     for &v in &values {
@@ -88,7 +91,10 @@ pub fn json_line(study: &ParameterStudy) -> Result<String> {
 pub fn run(args: &Args) -> Result<()> {
     let study = study(&args.input)?;
     if args.json {
-        print!("{}", json_line(&study)?);
+        let spec = read_model(&args.input.model)?;
+        let modes_used = crate::modes_used::of_model(&spec, args.input.order)
+            .map_err(|e| model_error(&args.input.model, e))?;
+        println!("{}", crate::modes_used::line(&study, modes_used)?);
         return Ok(());
     }
     let parameter = study.parameter;
