@@ -18,6 +18,8 @@ pub mod aero;
 pub mod airfoil;
 pub mod continuation;
 pub mod convergence;
+#[cfg(test)]
+mod convergence_tests;
 pub mod error;
 pub mod export;
 pub mod family;
