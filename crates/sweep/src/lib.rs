@@ -42,6 +42,7 @@
 //! from the environment variable `FREEPLAY_TEST_FAULTS`; a spec has no such field.
 
 pub mod boundary;
+pub mod check_modes;
 pub mod compare;
 pub mod continuation;
 pub mod dataset;

@@ -110,11 +110,15 @@ fn list(items: &[usize]) -> String {
 fn report(args: &Args, dir: &Path, s: &DatasetStatus) -> Result<()> {
     let tasks = tasks(args, dir);
     let script = dir.join("slurm").join("sweep.sbatch");
+    let check = freeplay_sweep::check_modes::read(dir);
     if args.json {
         let mut v = s.to_json();
         if let Some(n) = tasks {
             v["tasks"] = n.into();
             v["incomplete_tasks"] = s.incomplete_shards(n).into();
+        }
+        if let Some(check) = &check {
+            v["mode_check"] = serde_json::to_value(check)?;
         }
         println!("{v}");
         return Ok(());
@@ -199,6 +203,9 @@ fn report(args: &Args, dir: &Path, s: &DatasetStatus) -> Result<()> {
         },
         if s.success { "present" } else { "absent" }
     );
+    if let Some(check) = &check {
+        text += &format!("  {}\n", check.summary());
+    }
     std::io::stdout().write_all(text.as_bytes())?;
     Ok(())
 }

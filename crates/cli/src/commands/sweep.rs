@@ -159,6 +159,16 @@ pub fn run(args: &Args) -> Result<()> {
             super::cluster::incompleteness(&status)
         );
     }
+    let check = args
+        .check_modes
+        .or(sweep.spec.check_modes)
+        .filter(|&k| k > 0);
+    if let (true, Some(k)) = (summary.complete, check) {
+        let check = freeplay_sweep::check_modes::check_modes(&sweep, &summary.out, k)?;
+        if !args.quiet {
+            eprintln!("sweep {}: {}", sweep.spec.name, check.summary());
+        }
+    }
     let code = exit_code(summary.failed());
     if code != 0 {
         return Err(ExitWith {

@@ -77,6 +77,12 @@ pub struct Args {
     /// warning).
     #[arg(long)]
     pub oversubscribe: bool,
+    /// Once the map is complete, re-run K points chosen over the grid (every class
+    /// present) with twice the fictitious-mass modes and at the full order, and report
+    /// whether their classes agree (written to DIR/mode_check.json, shown by --status);
+    /// overrides the spec's `check_modes`.
+    #[arg(long, value_name = "K")]
+    pub check_modes: Option<usize>,
     /// --dry-run: skip the estimate of the run time (it computes a few calibration
     /// points).
     #[arg(long)]

@@ -9,6 +9,7 @@ pub(super) fn fingerprint(spec: &SweepSpec) -> Result<String, SweepError> {
     let mut s = spec.clone();
     s.description = None;
     s.limits = None;
+    s.check_modes = None;
     let json = serde_json::to_string(&s)?;
     Ok(format!("{:016x}", fnv1a(json.as_bytes())))
 }

@@ -73,6 +73,11 @@ pub struct SweepSpec {
     /// [`freeplay_core::limits`]); not part of the fingerprint.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub limits: Option<Limits>,
+    /// Map kind only: once the sweep is complete, re-run this many points with twice the
+    /// modes and at the full order and compare their classes ([`crate::check_modes`];
+    /// `--check-modes K` overrides it). Not part of the fingerprint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub check_modes: Option<usize>,
 }
 
 fn default_duration() -> f64 {
