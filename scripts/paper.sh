@@ -54,10 +54,12 @@ spec() { # spec NAME -> path of the spec to run
       else . end' "$src" >"$dst"
   echo "$dst"
 }
-sweep() { # sweep NAME
+sweep() { # sweep NAME [EXTRA ARGS...]
   log "sweep $1"
-  rm -rf "$OUT/data/$1"
-  FP sweep "$(spec "$1")" --out "$OUT/data/$1" --quiet || log "sweep $1: some points failed (exit $?)"
+  local name=$1
+  shift
+  rm -rf "$OUT/data/$name"
+  FP sweep "$(spec "$name")" --out "$OUT/data/$name" --quiet "$@" || log "sweep $name: some points failed (exit $?)"
 }
 
 if [ "$REPORT_ONLY" = 0 ]; then
@@ -96,7 +98,14 @@ done
 for s in fig09a-map-rigid-ka2400 fig09b-map-flexible-ka2400 fig10a-map-rigid-ka800 fig10b-map-flexible-ka800 \
          fig11a-divergence-rigid-ka2400 fig11a-divergence-flexible-ka2400 \
          fig11b-divergence-rigid-ka800 fig11b-divergence-flexible-ka800; do
-  sweep "$s"
+  case "$s" in
+    # The flexible maps (the seed's 4 modes): 4 points, every class present, re-run with
+    # 8 modes and at the full order (`--check-modes`, DIR/mode_check.json).
+    fig09b-map-*|fig10b-map-*)
+      sweep "$s" --check-modes 4
+      cp "$OUT/data/$s/mode_check.json" "$OUT/json/$s-mode-check.json" 2>/dev/null || true ;;
+    *) sweep "$s" ;;
+  esac
   FP plot map "$OUT/data/$s" -o "$OUT/$s.png" --json >"$OUT/json/$s.json"
 done
 # The exact limit-cycle branches (stable and unstable, by continuation from a converged
@@ -143,9 +152,9 @@ done
 # seed's 4 are the default; the full 18-DOF model of Fig. 15 agrees with 8, docs/validation.md).
 for r in "fig15 flexible-ka2400 160 2" "fig18 flexible-ka800 190 1" "fig19 flexible-ka800 200 1"; do
   read -r fig m u a <<<"$r"
-  for n in 8 12; do
+  for n in 8 12 converged; do
     log "run $fig with $n modes"
-    jq --argjson n "$n" '.reduction.modes = $n' "$M/$m.json" >"$OUT/specs/$m-modes$n.json"
+    jq --arg n "$n" '.reduction.modes = ($n | tonumber? // $n)' "$M/$m.json" >"$OUT/specs/$m-modes$n.json"
     FP simulate "$OUT/specs/$m-modes$n.json" --velocity "$u" --a0-ratio "$a" --json \
       | jq 'del(.poincare)' >"$OUT/json/$fig-modes$n-sim.json"
   done
@@ -187,6 +196,19 @@ band() { # band NAME CLASS: the speed range of CLASS over all α₀/s
 }
 lowdiv() { jq -r '[.by_a0[] | "\(.a0_ratio * 100 | round / 100): \(.lowest_divergent // "—" | if type == "number" then (. * 10 | round / 10) else . end)"] | join(", ")' "$J/$1.json"; }
 sim() { jq -r '"\(if .class == "periodic" and .period == null and ((.note // "") | startswith("quasi")) then "quasi-periodic" else .class // "none" end)\(if .period and .period > 1 then " (period \(.period))" else "" end), f = \((.frequency_hz // 0) * 10 | round / 10) Hz, max \\|α\\|/s = \((.pitch_amplitude_ratio // 0) * 100 | round / 100)\(if .largest_lyapunov then ", λ₁ = \(.largest_lyapunov * 10 | round / 10) 1/s" else "" end)"' "$J/$1-sim.json"; }
+converged() { # converged FIG: the "converged" run, and whether its class differs from the 4 modes'
+  local c="$J/$1-modesconverged-sim.json"
+  [ -f "$c" ] || { echo "—"; return; }
+  echo "$(sim "$1-modesconverged") ($(jq -r '.modes_used // "—"' "$c") modes)$(jq -r --slurpfile b "$J/$1-sim.json" \
+    'if .class != $b[0].class or .period != $b[0].period then "; **class differs from the 4 modes**" else "" end' "$c")"
+}
+mode_check() { # mode_check MAP: the --check-modes result of a flexible map
+  local f="$J/$1-mode-check.json"
+  [ -f "$f" ] || { echo "$1: no mode check"; return; }
+  jq -r --arg s "$1" '"\($s): \(.points | length) points, \(.disagreements) with another class at twice the modes or the full order" +
+    ([.points[] | select(.sweep.class != .twice.class or .sweep.class != .full_order.class)
+      | "; U = \(.velocity), α₀/s = \(.a0_ratio): \(.sweep.class // "failed") (\(.sweep.modes) modes), \(.twice.class // "failed") (\(.twice.modes)), \(.full_order.class // "failed") (full order, \(.full_order.modes))"] | join(""))' "$f"
+}
 study_rows() { # study_rows FILE: value, ω_α/ω_h, natural frequencies, U_F, f_F, U_D
   jq -r 'def r: if type == "number" then (. * 10 | round / 10) else "—" end;
     .points[] | "| \(.value) | \(.frequency_ratio * 1000 | round / 1000) | \(.natural_frequencies_hz | map(r | tostring) | join(", ")) | \(.flutter.speed | r) | \(.flutter.frequency_hz | r) | \(.divergence.speed | r) |"' "$J/$1"
@@ -273,6 +295,11 @@ $(for s in fig09a-map-rigid-ka2400 fig09b-map-flexible-ka2400 fig10a-map-rigid-k
 Periodic speeds: $(for s in fig10a-map-rigid-ka800 fig10b-map-flexible-ka800; do echo "$s $(band $s periodic);"; done)
 chaotic speeds: $(for s in fig10a-map-rigid-ka800 fig10b-map-flexible-ka800; do echo "$s $(band $s chaotic);"; done)
 
+Modal convergence of the flexible maps (\`--check-modes 4\`: points of every class re-run
+with twice the seed's 4 modes and at the full order; where a class differs the converged
+one is the full order's):
+$(for s in fig09b-map-flexible-ka2400 fig10b-map-flexible-ka800; do echo "- $(mode_check $s)"; done)
+
 Seed: K_α = 2400 has a broad LCO band below the divergent flutter speed, with damped
 motion (static equilibrium) for small α₀/s; K_α = 800 has periodic and chaotic islands.
 
@@ -300,19 +327,20 @@ $(for f in "$J"/continue-fig1[23]*.json; do echo "- $(basename "$f" .json): $(jq
 
 ## Figs. 14–19: time histories, phase planes, spectra (\`fig14\`…\`fig19\`)
 
-Flexible models: the seed's 4 fictitious-mass modes, and 8 and 12 (converged: the 8-mode
-Fig. 15 agrees with the full 18-DOF model, docs/validation.md). The rigid section has no
-fictitious-mass modes to add.
+Flexible models: the seed's 4 fictitious-mass modes, 8 and 12, and \`"modes": "converged"\`
+(the count \`freeplay modes --convergence\` chooses; the 8-mode Fig. 15 agrees with the full
+18-DOF model, docs/validation.md), marked where its class differs from the 4 modes'. The
+rigid section has no fictitious-mass modes to add.
 
-| figure | case | seed | here (4 modes) | 8 modes | 12 modes |
-|---|---|---|---|---|---|
-| 14 | rigid K_α = 2400, 180 m/s, α₀/s = 1 | LCO | $(sim fig14) | (rigid) | (rigid) |
-| 14 (α₀/s = 2) | rigid K_α = 2400, 180 m/s, α₀/s = 2 | (LCO at α₀/s = 1) | $(sim fig14b) | (rigid) | (rigid) |
-| 15 | flexible K_α = 2400, 160 m/s, α₀/s = 2 | LCO | $(sim fig15) | $(sim fig15-modes8) | $(sim fig15-modes12) |
-| 16 | rigid K_α = 800, 200 m/s, α₀/s = 1 | periodic | $(sim fig16) | (rigid) | (rigid) |
-| 17 | rigid K_α = 800, 205 m/s, α₀/s = 1 | chaotic | $(sim fig17) | (rigid) | (rigid) |
-| 18 | flexible K_α = 800, 190 m/s, α₀/s = 1 | periodic | $(sim fig18) | $(sim fig18-modes8) | $(sim fig18-modes12) |
-| 19 | flexible K_α = 800, 200 m/s, α₀/s = 1 | chaotic | $(sim fig19) | $(sim fig19-modes8) | $(sim fig19-modes12) |
+| figure | case | seed | here (4 modes) | 8 modes | 12 modes | \`"converged"\` |
+|---|---|---|---|---|---|---|
+| 14 | rigid K_α = 2400, 180 m/s, α₀/s = 1 | LCO | $(sim fig14) | (rigid) | (rigid) | (rigid) |
+| 14 (α₀/s = 2) | rigid K_α = 2400, 180 m/s, α₀/s = 2 | (LCO at α₀/s = 1) | $(sim fig14b) | (rigid) | (rigid) | (rigid) |
+| 15 | flexible K_α = 2400, 160 m/s, α₀/s = 2 | LCO | $(sim fig15) | $(sim fig15-modes8) | $(sim fig15-modes12) | $(converged fig15) |
+| 16 | rigid K_α = 800, 200 m/s, α₀/s = 1 | periodic | $(sim fig16) | (rigid) | (rigid) | (rigid) |
+| 17 | rigid K_α = 800, 205 m/s, α₀/s = 1 | chaotic | $(sim fig17) | (rigid) | (rigid) | (rigid) |
+| 18 | flexible K_α = 800, 190 m/s, α₀/s = 1 | periodic | $(sim fig18) | $(sim fig18-modes8) | $(sim fig18-modes12) | $(converged fig18) |
+| 19 | flexible K_α = 800, 200 m/s, α₀/s = 1 | chaotic | $(sim fig19) | $(sim fig19-modes8) | $(sim fig19-modes12) | $(converged fig19) |
 
 ## Where and why we differ
 
