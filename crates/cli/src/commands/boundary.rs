@@ -77,6 +77,9 @@ pub fn run(args: &Args) -> Result<()> {
     let (spec, airfoil) = freeplay_model(&args.model, "boundary", args.output.as_deref(), "--out")?;
     let start = start(&args.start, &airfoil)?;
     let spinner = crate::spinner::Spinner::start("continuing the boundary");
+    // One count of "converged" modes along the boundary's parameter (the base model's).
+    let spec = freeplay_core::convergence::pinned(&spec)?;
+    let modes_used = airfoil.modes_used();
     let found = boundary(&BoundaryRequest {
         spec: &spec,
         start,
@@ -91,7 +94,7 @@ pub fn run(args: &Args) -> Result<()> {
     })?;
     drop(spinner);
     if args.json {
-        return crate::print_sorted_json(&found.report());
+        return crate::print_sorted_json(&crate::modes_used::sorted(&found.report(), modes_used)?);
     }
     let curve = &found.curve;
     println!(

@@ -68,7 +68,10 @@ pub fn run(args: &Args) -> Result<()> {
     let first = found.first_number();
     if args.json {
         let output = found.written.first().map(|w| w.1.display().to_string());
-        return crate::print_sorted_json(&found.family.report(first, output));
+        return crate::print_sorted_json(&crate::modes_used::sorted(
+            &found.family.report(first, output),
+            airfoil.modes_used(),
+        )?);
     }
     let Continued { family, written } = &found;
     print_table(&family.branch);
