@@ -1,14 +1,14 @@
 //! Modal convergence of the fictitious-mass basis: `reduction.modes = "converged"`.
 //!
 //! The flexible strip's structure has `2·(elements + 1)` DOFs; the time-domain and
-//! frequency-domain models keep `n` fictitious-mass modes of them ([`FictitiousMassBasis`]).
+//! frequency-domain models keep `n` fictitious-mass modes of them ([`crate::structure::FictitiousMassBasis`]).
 //! The seed keeps 4; the count that reproduces the full-order model depends on the model.
 //! The search raises `n` over [`mode_sequence`] (`first`, `first + step`, …, the full
 //! order) and at each count computes the quantities a user reads off the linear and the
 //! describing-function analyses:
 //!
-//! - the linear flutter speed and frequency (V-g, [`crate::flutter::vg`]) and the static
-//!   divergence speed ([`crate::flutter::divergence`]), pitch spring `K_α` in place;
+//! - the linear flutter speed and frequency (V-g, [`crate::flutter::vg()`]) and the static
+//!   divergence speed ([`crate::flutter::divergence()`]), pitch spring `K_α` in place;
 //! - the describing-function LCO speed curve: the flutter speed with the pitch spring
 //!   `N(A/s)·K_α` at each amplitude ratio of [`ConvergenceOptions::amplitude_ratios`],
 //!   `N` the slack symmetric gap's describing function
