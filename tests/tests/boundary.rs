@@ -61,23 +61,7 @@ fn boundary_json_and_output_report_the_fold_curve() {
     let rows = common::rows(&dir, "boundaries");
     assert_eq!(rows.len(), points.len());
     let names: Vec<&str> = rows[0].iter().map(|(k, _)| k.as_str()).collect();
-    assert_eq!(
-        names,
-        [
-            "curve",
-            "point",
-            "kind",
-            "parameter_path",
-            "parameter",
-            "velocity",
-            "period",
-            "frequency_hz",
-            "pitch_amplitude_ratio",
-            "signature",
-            "test_function",
-            "state"
-        ]
-    );
+    assert_eq!(names, common::BOUNDARY_COLUMNS);
     for (row, p) in rows.iter().zip(points) {
         let get = |name: &str| row.iter().find(|(k, _)| k == name).unwrap().1.clone();
         assert_eq!(

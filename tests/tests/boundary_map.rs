@@ -4,10 +4,11 @@ mod common;
 
 use std::collections::BTreeMap;
 
-use common::{f64_of, root, rows, run_json, str_of};
+use common::{f64_of, root, rows, str_of};
 
 /// The fold curve over `structure.pitch_stiffness` of the rigid K_α = 2400 section (from
-/// the 160 m/s LCO, `--max-points 60`: 72 points, K_α 1446 … 3275) lies on the
+/// the 160 m/s LCO, `max_points` 60: 72 points, K_α 1446 … 3275; the spec's own
+/// `boundaries`, `DIR/boundaries/`) lies on the
 /// boundary of the shipped K_α × U map `sweeps/pitch-stiffness-map.json` (its freeplay
 /// half, `inner_stiffness_ratio` 0: 20 K_α × 30 speeds 100 … 290 m/s at α₀/s = 3). On every
 /// K_α row of the map within the curve's K_α range (12 rows, K_α 1550 … 3200, fold
@@ -28,26 +29,12 @@ fn the_fold_curve_over_pitch_stiffness_bounds_the_map() {
     let _ = std::fs::remove_dir_all(&out);
     let spec = root().join("sweeps/pitch-stiffness-map.json");
     common::sweep_quietly(&spec, &out.join("map"));
-    let mut args = common::FOLD_OVER_PITCH_STIFFNESS.to_vec();
-    args.extend([
-        "500:3350",
-        "--speed-range",
-        "100:250",
-        "--max-points",
-        "60",
-        "--json",
-    ]);
-    let curve = run_json(&args);
-    let mut fold: Vec<(f64, f64)> = curve["points"]
-        .as_array()
-        .unwrap()
+    // The spec's own `boundaries`: the fold curve over K_α from the 160 m/s LCO (the
+    // start of `common::FOLD_OVER_PITCH_STIFFNESS`), K_α 500:3350, 100:250 m/s, 60 points.
+    let curve = rows(&out.join("map"), "boundaries");
+    let mut fold: Vec<(f64, f64)> = curve
         .iter()
-        .map(|p| {
-            (
-                p["parameter"].as_f64().unwrap(),
-                p["velocity"].as_f64().unwrap(),
-            )
-        })
+        .map(|p| (f64_of(p, "parameter"), f64_of(p, "velocity")))
         .collect();
     fold.sort_by(|a, b| a.0.total_cmp(&b.0));
     assert!(

@@ -206,6 +206,12 @@ pub fn sweep<'py>(
                 &freeplay_sweep::Silent,
             )
             .map_err(sweep_error)?;
+            freeplay_sweep::boundary::boundaries_into(
+                &summary.out,
+                &sweep,
+                &freeplay_sweep::Silent,
+            )
+            .map_err(sweep_error)?;
             let status = freeplay_sweep::finalize(&summary.out, &sweep).map_err(sweep_error)?;
             Ok(status.complete())
         })?;

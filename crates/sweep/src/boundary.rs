@@ -1,6 +1,7 @@
 //! A stability boundary continued from an LCO start (`freeplay boundary`): the core
 //! follows the bifurcation in (parameter, airspeed) (`freeplay_core::continuation::boundary`),
-//! the dataset module writes the curve into `DIR/boundaries/` if asked.
+//! the dataset module writes the curve into `DIR/boundaries/` if asked; a sweep spec's
+//! `boundaries` into its dataset ([`boundaries_into`]).
 
 use std::path::{Path, PathBuf};
 
@@ -8,13 +9,17 @@ use freeplay_core::continuation::boundary::{
     boundary as follow_boundary, BifurcationKind, BoundaryCurve, BoundaryError, BoundaryOptions,
     Parameter,
 };
-use freeplay_core::continuation::{ContinuationError, ContinuationOptions, Start};
+use freeplay_core::continuation::{df_lco, ContinuationError, ContinuationOptions, Start};
 use freeplay_core::ModelSpec;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::dataset::{next_curve, write_boundary};
+use crate::dataset::{
+    boundaries_state, next_curve, stage_table, write_boundary, BoundaryRow, Record,
+};
+use crate::engine::Observer;
 use crate::error::SweepError;
+use crate::spec::Sweep;
 
 /// A boundary to continue.
 #[derive(Debug, Clone)]
@@ -165,4 +170,106 @@ pub fn boundary(request: &BoundaryRequest<'_>) -> Result<Bounded, BoundaryRunErr
         bounded.written = Some((number, path));
     }
     Ok(bounded)
+}
+
+/// What [`boundaries_into`] reports as it goes (to [`Observer::boundary`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BoundaryEvent<'a> {
+    /// `table` already holds the spec's verified curves: kept, nothing computed.
+    Kept {
+        /// `DIR/boundaries`.
+        table: &'a Path,
+    },
+    /// `table` is damaged (`why`): removed, computed again.
+    Damaged {
+        /// `DIR/boundaries`.
+        table: &'a Path,
+        /// What does not verify.
+        why: &'a str,
+    },
+    /// The curve of one entry is continued.
+    Curve {
+        /// The entry's field, `boundaries[0]`.
+        field: &'a str,
+        /// Its points.
+        points: usize,
+    },
+    /// Every curve is in `table`.
+    Done {
+        /// Curves in all.
+        curves: usize,
+        /// `DIR/boundaries`.
+        table: &'a Path,
+    },
+}
+
+/// The spec's `boundaries` into `out/boundaries/` (nothing without any), curve `i` of
+/// entry `i`: computed into the staging directory and moved in with one rename, so that a
+/// dataset holds all of them or none. A dataset whose curves verify keeps them; damaged
+/// ones are removed and computed again. An entry that fails names its field
+/// (`boundaries[1]: …`).
+pub fn boundaries_into(
+    out: &Path,
+    sweep: &Sweep,
+    observer: &dyn Observer,
+) -> Result<(), SweepError> {
+    if sweep.spec.boundaries.is_empty() {
+        return Ok(());
+    }
+    let target = out.join(BoundaryRow::TABLE);
+    let state = boundaries_state(out, sweep)?;
+    let damaged = |why: &str| {
+        observer.boundary(&BoundaryEvent::Damaged {
+            table: &target,
+            why,
+        })
+    };
+    let computed = stage_table(out, BoundaryRow::TABLE, state, damaged, |tmp| {
+        for (i, entry) in sweep.spec.boundaries.iter().enumerate() {
+            let field = format!("boundaries[{i}]");
+            let failed = |source: BoundaryRunError| SweepError::Boundary {
+                field: field.clone(),
+                source: Box::new(source),
+            };
+            let kind = entry.kind().ok_or_else(|| {
+                SweepError::spec(&format!("{field}.bifurcation"), "not a kind".into())
+            })?;
+            let start = match (entry.from_run, entry.from_df) {
+                (Some([velocity, a0_ratio]), _) => Start::Run { velocity, a0_ratio },
+                (None, Some(a)) => Start::Df(df_lco(&sweep.airfoil, a).map_err(|error| {
+                    SweepError::ContinuationStart {
+                        field: format!("{field}.from_df"),
+                        error,
+                    }
+                })?),
+                (None, None) => {
+                    return Err(SweepError::spec(&field, "no start".into()));
+                }
+            };
+            let found = boundary(&BoundaryRequest {
+                spec: &sweep.model,
+                start,
+                kind,
+                parameter: entry.parameter(),
+                speed_range: entry.speed_range.map(|[lo, hi]| (lo, hi)),
+                max_points: entry.max_points,
+                output: Some(tmp),
+            })
+            .map_err(failed)?;
+            observer.boundary(&BoundaryEvent::Curve {
+                field: &field,
+                points: found.curve.points.len(),
+            });
+        }
+        Ok(sweep.spec.boundaries.len())
+    })?;
+    let Some(curves) = computed else {
+        observer.boundary(&BoundaryEvent::Kept { table: &target });
+        return Ok(());
+    };
+    observer.boundary(&BoundaryEvent::Done {
+        curves,
+        table: &target,
+    });
+    Ok(())
 }

@@ -202,6 +202,15 @@ pub enum SweepError {
         /// Why.
         source: Box<crate::continuation::ContinueError>,
     },
+    /// A curve of the spec's `boundaries` failed: the entry's field, then why (bad input
+    /// or not as [`crate::boundary::BoundaryRunError::is_input`] says).
+    #[error("{field}: {source}")]
+    Boundary {
+        /// The entry's field, `boundaries[0]`.
+        field: String,
+        /// Why.
+        source: Box<crate::boundary::BoundaryRunError>,
+    },
     /// The spec frozen into `DIR/slurm/spec.json` resolves to another fingerprint than the
     /// sweep it was written from (an internal error).
     #[error("the frozen spec resolves to fingerprint {frozen} ≠ {given}")]
@@ -235,6 +244,7 @@ impl SweepError {
         match self {
             SweepError::InFile { source, .. } => source.is_input(),
             SweepError::Continuation { source, .. } => source.is_input(),
+            SweepError::Boundary { source, .. } => source.is_input(),
             SweepError::Compare { source, .. } => source.is_input(),
             SweepError::InvalidOption { .. }
             | SweepError::InvalidField { .. }

@@ -9,7 +9,9 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use crate::dataset::scan::{branches_state, scan, tables, write_success, Existing};
+use crate::dataset::scan::{
+    boundaries_state, branches_state, scan, tables, write_success, Existing,
+};
 use crate::dataset::{
     keys, part_path, read_footer, staging_dirs, Branches, Counts, FailedPoint, MapRow, Record,
 };
@@ -47,6 +49,9 @@ pub struct DatasetStatus {
     /// The branches table of a spec's `continuation` (computed once every chunk is
     /// there; [`Branches::NotExpected`] without one).
     pub branches: Branches,
+    /// The boundaries table of a spec's `boundaries` (computed once every chunk is
+    /// there; [`Branches::NotExpected`] without any).
+    pub boundaries: Branches,
     /// Continuation staging directories (`.continuation-<pid>.tmp/`): a continuation in
     /// progress, or left by a killed run (removed by the next run or `--resume`).
     pub staging_dirs: usize,
@@ -54,9 +59,12 @@ pub struct DatasetStatus {
 
 impl DatasetStatus {
     /// Every chunk is on disk and verified, and every table is there (the branches of a
-    /// spec's `continuation`).
+    /// spec's `continuation`, the curves of its `boundaries`).
     pub fn complete(&self) -> bool {
-        self.missing_chunks.is_empty() && self.damaged_chunks.is_empty() && self.branches.complete()
+        self.missing_chunks.is_empty()
+            && self.damaged_chunks.is_empty()
+            && self.branches.complete()
+            && self.boundaries.complete()
     }
 
     /// Missing and damaged chunks, sorted.
@@ -79,6 +87,7 @@ impl DatasetStatus {
     }
 
     /// As JSON (the CLI's `--json`); `branches` only for a spec with a `continuation`,
+    /// `boundaries` only for one with `boundaries`,
     /// `staging_dirs` only when there are some.
     pub fn to_json(&self) -> serde_json::Value {
         let mut v = serde_json::json!({
@@ -105,14 +114,21 @@ impl DatasetStatus {
             "complete": self.complete(),
             "success": self.success,
         });
-        let branches = match &self.branches {
-            Branches::NotExpected => None,
-            Branches::Present(n) => Some(serde_json::json!({"state": "present", "files": n})),
-            Branches::Missing => Some(serde_json::json!({"state": "missing"})),
-            Branches::Damaged(why) => Some(serde_json::json!({"state": "damaged", "reason": why})),
-        };
-        if let Some(b) = branches {
-            v["branches"] = b;
+        for (key, table) in [
+            ("branches", &self.branches),
+            ("boundaries", &self.boundaries),
+        ] {
+            let state = match table {
+                Branches::NotExpected => None,
+                Branches::Present(n) => Some(serde_json::json!({"state": "present", "files": n})),
+                Branches::Missing => Some(serde_json::json!({"state": "missing"})),
+                Branches::Damaged(why) => {
+                    Some(serde_json::json!({"state": "damaged", "reason": why}))
+                }
+            };
+            if let Some(b) = state {
+                v[key] = b;
+            }
         }
         if self.staging_dirs > 0 {
             v["staging_dirs"] = self.staging_dirs.into();
@@ -146,6 +162,7 @@ pub fn inspect(out: &Path, sweep: &Sweep) -> Result<DatasetStatus, SweepError> {
         temporary_files: 0,
         success: out.join("_SUCCESS").exists(),
         branches: branches_state(out, sweep)?,
+        boundaries: boundaries_state(out, sweep)?,
         staging_dirs: staging_dirs(out).len(),
     };
     for chunk in &all {

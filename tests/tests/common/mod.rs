@@ -158,6 +158,22 @@ pub fn png_size(path: &Path) -> (u32, u32) {
     (be(16), be(20))
 }
 
+/// The columns of the boundaries table (`DIR/boundaries/`), in order.
+pub const BOUNDARY_COLUMNS: [&str; 12] = [
+    "curve",
+    "point",
+    "kind",
+    "parameter_path",
+    "parameter",
+    "velocity",
+    "period",
+    "frequency_hz",
+    "pitch_amplitude_ratio",
+    "signature",
+    "test_function",
+    "state",
+];
+
 /// `freeplay boundary` of the fold over K_α of the rigid K_α = 2400 section from its
 /// 160 m/s LCO, before the range and the options a test adds.
 #[allow(dead_code)]

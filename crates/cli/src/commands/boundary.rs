@@ -5,7 +5,9 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use freeplay_core::continuation::boundary::{BifurcationKind, BoundaryStop, Parameter};
+use freeplay_core::continuation::boundary::{
+    BifurcationKind, BoundaryOptions, BoundaryStop, Parameter,
+};
 use freeplay_sweep::boundary::{boundary, BoundaryRequest};
 
 use super::start::{freeplay_model, pair, start, StartArgs};
@@ -35,7 +37,7 @@ pub struct Args {
     #[arg(long)]
     pub speed_range: Option<String>,
     /// Points per direction of the curve at most.
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = BoundaryOptions::default().max_points)]
     pub max_points: usize,
     /// Write the curve to `DIR/boundaries/part-NNNNN.parquet` (the next free NNNNN).
     #[arg(long = "out", short = 'o', value_name = "DIR", alias = "output")]

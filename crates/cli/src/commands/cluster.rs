@@ -51,6 +51,11 @@ pub(super) fn incompleteness(s: &DatasetStatus) -> String {
         Branches::Damaged(why) => parts.push(format!("a continuation branch is damaged: {why}")),
         Branches::NotExpected | Branches::Present(_) => {}
     }
+    match &s.boundaries {
+        Branches::Missing => parts.push("the spec's boundaries are missing".into()),
+        Branches::Damaged(why) => parts.push(format!("a boundary curve is damaged: {why}")),
+        Branches::NotExpected | Branches::Present(_) => {}
+    }
     parts.join("; ")
 }
 
@@ -145,6 +150,15 @@ fn report(args: &Args, dir: &Path, s: &DatasetStatus) -> Result<()> {
         }
         Branches::Damaged(why) => {
             text += &format!("  continuation branches: damaged ({why}); --resume computes them again\n")
+        }
+    }
+    match &s.boundaries {
+        Branches::NotExpected => {}
+        Branches::Present(n) => text += &format!("  boundaries: {n} curve(s)\n"),
+        Branches::Missing => text +=
+            "  boundaries: missing (computed by the run that completes the chunks, or --resume)\n",
+        Branches::Damaged(why) => {
+            text += &format!("  boundaries: damaged ({why}); --resume computes them again\n")
         }
     }
     if s.staging_dirs > 0 {

@@ -13,6 +13,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use anyhow::Result;
+use freeplay_sweep::boundary::BoundaryEvent;
 use freeplay_sweep::continuation::ContinuationEvent;
 use freeplay_sweep::{Counts, MapRow, Observer, RunOptions, Shard, StartInfo, Summary, Sweep};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -148,6 +149,8 @@ pub fn run(args: &Args) -> Result<()> {
     if summary.complete {
         // The spec's continuation branches, computed once the chunks are complete.
         freeplay_sweep::continuation::continue_into(&summary.out, &sweep, &progress)?;
+        // Then the spec's boundaries.
+        freeplay_sweep::boundary::boundaries_into(&summary.out, &sweep, &progress)?;
     }
     if summary.complete && !summary.success {
         // `_SUCCESS` waited for the continuation's branches.
@@ -385,6 +388,28 @@ impl Observer for Progress {
             ),
             ContinuationEvent::Done { branches, table } => {
                 eprintln!("continuation: {branches} branch(es) in {}", table.display())
+            }
+        }
+    }
+
+    fn boundary(&self, event: &BoundaryEvent<'_>) {
+        if matches!(self.mode, Mode::Quiet) {
+            return;
+        }
+        match event {
+            BoundaryEvent::Kept { table } => {
+                eprintln!(
+                    "boundaries: {} already holds the curves; kept",
+                    table.display()
+                )
+            }
+            BoundaryEvent::Damaged { table, why } => eprintln!(
+                "boundaries: {} is damaged ({why}); computed again",
+                table.display()
+            ),
+            BoundaryEvent::Curve { field, points } => eprintln!("{field}: {points} points"),
+            BoundaryEvent::Done { curves, table } => {
+                eprintln!("boundaries: {curves} curve(s) in {}", table.display())
             }
         }
     }

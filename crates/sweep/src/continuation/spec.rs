@@ -8,7 +8,7 @@ use freeplay_core::continuation::{df_lco, Start};
 
 use super::{family, Request};
 use crate::dataset::Record;
-use crate::dataset::{branches_state, remove_stale_staging, staging_dir, BranchRow, Branches};
+use crate::dataset::{branches_state, stage_table, BranchRow};
 use crate::engine::Observer;
 use crate::error::SweepError;
 use crate::spec::Sweep;
@@ -57,44 +57,32 @@ pub fn continue_into(out: &Path, sweep: &Sweep, observer: &dyn Observer) -> Resu
         return Ok(());
     };
     let target = out.join(BranchRow::TABLE);
-    match branches_state(out, sweep)? {
-        Branches::Present(_) => {
-            observer.continuation(&ContinuationEvent::Kept { table: &target });
-            return Ok(());
+    let state = branches_state(out, sweep)?;
+    let damaged = |why: &str| {
+        observer.continuation(&ContinuationEvent::Damaged {
+            table: &target,
+            why,
+        })
+    };
+    let computed = stage_table(out, BranchRow::TABLE, state, damaged, |tmp| {
+        let airfoil = &sweep.airfoil;
+        let speed_range = Some(c.speed_range_or(&sweep.velocities));
+        let mut starts = Vec::new();
+        for (i, [velocity, a0_ratio]) in c.from_run.iter().enumerate() {
+            let start = Start::Run {
+                velocity: *velocity,
+                a0_ratio: *a0_ratio,
+            };
+            starts.push((format!("continuation.from_run[{i}]"), start));
         }
-        Branches::Damaged(why) => {
-            observer.continuation(&ContinuationEvent::Damaged {
-                table: &target,
-                why: &why,
-            });
-            std::fs::remove_dir_all(&target).map_err(|e| {
-                SweepError::io(format!("removing the damaged {}", target.display()), e)
+        for (i, a) in c.from_df.iter().enumerate() {
+            let field = format!("continuation.from_df[{i}]");
+            let df = df_lco(airfoil, *a).map_err(|error| SweepError::ContinuationStart {
+                field: field.clone(),
+                error,
             })?;
+            starts.push((field, Start::Df(df)));
         }
-        Branches::Missing | Branches::NotExpected => {}
-    }
-    remove_stale_staging(out);
-    let tmp = staging_dir(out);
-    let _ = std::fs::remove_dir_all(&tmp);
-    let airfoil = &sweep.airfoil;
-    let speed_range = Some(c.speed_range_or(&sweep.velocities));
-    let mut starts = Vec::new();
-    for (i, [velocity, a0_ratio]) in c.from_run.iter().enumerate() {
-        let start = Start::Run {
-            velocity: *velocity,
-            a0_ratio: *a0_ratio,
-        };
-        starts.push((format!("continuation.from_run[{i}]"), start));
-    }
-    for (i, a) in c.from_df.iter().enumerate() {
-        let field = format!("continuation.from_df[{i}]");
-        let df = df_lco(airfoil, *a).map_err(|error| SweepError::ContinuationStart {
-            field: field.clone(),
-            error,
-        })?;
-        starts.push((field, Start::Df(df)));
-    }
-    let result = (|| -> Result<usize, SweepError> {
         let mut branches = 0;
         for (field, start) in starts {
             let found = family(&Request {
@@ -104,7 +92,7 @@ pub fn continue_into(out: &Path, sweep: &Sweep, observer: &dyn Observer) -> Resu
                 speed_range,
                 max_points: c.max_points,
                 follow_period_doubling: c.follow_period_doubling,
-                output: Some(&tmp),
+                output: Some(tmp),
                 branch: None,
             })
             .map_err(|source| SweepError::Continuation {
@@ -119,19 +107,12 @@ pub fn continue_into(out: &Path, sweep: &Sweep, observer: &dyn Observer) -> Resu
                 files: found.written.len(),
             });
         }
-        if target.exists() {
-            // An empty table directory (no part files): replaced.
-            std::fs::remove_dir(&target).map_err(|e| {
-                SweepError::io(format!("removing the empty {}", target.display()), e)
-            })?;
-        }
-        std::fs::rename(tmp.join(BranchRow::TABLE), &target).map_err(|e| {
-            SweepError::io(format!("moving the branches to {}", target.display()), e)
-        })?;
         Ok(branches)
-    })();
-    let _ = std::fs::remove_dir_all(&tmp);
-    let branches = result?;
+    })?;
+    let Some(branches) = computed else {
+        observer.continuation(&ContinuationEvent::Kept { table: &target });
+        return Ok(());
+    };
     observer.continuation(&ContinuationEvent::Done {
         branches,
         table: &target,

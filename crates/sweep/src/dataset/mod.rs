@@ -7,7 +7,8 @@
 //! - `DIR/branches/part-NNNNN.parquet`: one row per point of continued limit-cycle branch
 //!   NNNNN ([`BranchRow`]);
 //! - `DIR/boundaries/part-NNNNN.parquet`: one row per point of continued stability
-//!   boundary NNNNN ([`BoundaryRow`], `freeplay boundary --output DIR`);
+//!   boundary NNNNN ([`BoundaryRow`], `freeplay boundary --output DIR`, or entry NNNNN of
+//!   a spec's `boundaries`, staged and moved in as the branches);
 //! - `DIR/_SUCCESS` once every table is complete: every chunk of the sweep on disk and
 //!   verified ([`verify_part`]), and the branches of a spec's `continuation` moved in
 //!   from their staging directory `DIR/.continuation-<pid>.tmp/` ([`staging_dir`]);
@@ -64,7 +65,10 @@ pub mod keys;
 mod map;
 mod run;
 pub(crate) mod scan;
-pub use scan::{branches_state, remove_stale_staging, staging_dir, staging_dirs, Branches};
+pub use scan::{
+    boundaries_state, branches_state, remove_stale_staging, stage_table, staging_dir, staging_dirs,
+    Branches,
+};
 mod table;
 mod verify;
 
@@ -82,7 +86,7 @@ pub use table::{
     axes_of, part_files, part_number, part_numbers, part_path, read_file, read_table,
     temp_part_number, write_file, write_part, Record, Shape, Table,
 };
-pub use verify::{verify_branch, verify_part, Verified};
+pub use verify::{verify_boundary, verify_branch, verify_part, Verified};
 
 /// The map table (`DIR/map/`).
 pub type MapTable = Table<MapRow>;

@@ -6,11 +6,12 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::bifurcation::BifurcationRow;
+use super::boundaries::BoundaryRow;
 use super::branches::BranchRow;
 use super::file::{is_stale_temp, process_alive, write_atomic};
 use super::map::MapRow;
 use super::table::{part_number, temp_part_number, Record};
-use super::verify::{verify_branch, verify_part, Verified};
+use super::verify::{verify_boundary, verify_branch, verify_part, Verified};
 use crate::error::SweepError;
 use crate::plan::{Chunk, Shard};
 use crate::spec::{Kind, Sweep};
@@ -139,11 +140,12 @@ pub(crate) fn lock_shard(out: &Path, shard: &Shard) -> Result<ShardLock, SweepEr
     Ok(ShardLock { _file: file })
 }
 
-/// The branches table of a sweep with a `continuation`: moved into `DIR/branches/` in one
-/// rename once every chunk is there, so it is all there or absent.
+/// A table computed after the map: the branches of a sweep with a `continuation`, or the
+/// boundaries of one with `boundaries`; moved into `DIR/branches/` (`DIR/boundaries/`) in
+/// one rename once every chunk is there, so it is all there or absent.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Branches {
-    /// The spec has no `continuation`: no such table.
+    /// The spec has no `continuation` (`boundaries`): no such table.
     NotExpected,
     /// Its part files, every one verified.
     Present(usize),
@@ -179,6 +181,79 @@ pub fn branches_state(out: &Path, sweep: &Sweep) -> Result<Branches, SweepError>
         }
     }
     Ok(Branches::Present(numbers.len()))
+}
+
+/// The state of `DIR/boundaries/` for `sweep`: one part file per entry of its
+/// `boundaries`, curve `i` of entry `i`, each verified against the entry and the sweep's
+/// model ([`verify_boundary`](super::verify_boundary)).
+pub fn boundaries_state(out: &Path, sweep: &Sweep) -> Result<Branches, SweepError> {
+    let entries = &sweep.spec.boundaries;
+    if entries.is_empty() {
+        return Ok(Branches::NotExpected);
+    }
+    let numbers = super::table::part_numbers(out, BoundaryRow::TABLE)?;
+    if numbers.is_empty() {
+        return Ok(Branches::Missing);
+    }
+    let model: serde_json::Value =
+        serde_json::from_str(&sweep.model_json).map_err(SweepError::StoredModel)?;
+    let expected: Vec<usize> = (0..entries.len()).collect();
+    if numbers != expected {
+        return Ok(Branches::Damaged(format!(
+            "{}: curves {numbers:?}, the spec's boundaries are curves 0..{}",
+            out.join(BoundaryRow::TABLE).display(),
+            entries.len()
+        )));
+    }
+    for (n, entry) in entries.iter().enumerate() {
+        let path = super::table::part_path(out, BoundaryRow::TABLE, n);
+        if let Err(why) = verify_boundary(&path, n, &entry.bifurcation, &entry.parameter, &model) {
+            return Ok(Branches::Damaged(why));
+        }
+    }
+    Ok(Branches::Present(numbers.len()))
+}
+
+/// Compute the table `name` of `out` (the branches, the boundaries) into this process's
+/// staging directory ([`staging_dir`]) with `compute` and move it into `out/name` in one
+/// rename, so that a dataset holds all of it or none. `state` is the table's: present,
+/// nothing is done (`Ok(None)`); damaged, `damaged(why)` is told and the table removed
+/// first. The staging directory is removed in any case.
+pub fn stage_table<T>(
+    out: &Path,
+    name: &str,
+    state: Branches,
+    damaged: impl FnOnce(&str),
+    compute: impl FnOnce(&Path) -> Result<T, SweepError>,
+) -> Result<Option<T>, SweepError> {
+    let target = out.join(name);
+    match state {
+        Branches::Present(_) => return Ok(None),
+        Branches::Damaged(why) => {
+            damaged(&why);
+            std::fs::remove_dir_all(&target).map_err(|e| {
+                SweepError::io(format!("removing the damaged {}", target.display()), e)
+            })?;
+        }
+        Branches::Missing | Branches::NotExpected => {}
+    }
+    remove_stale_staging(out);
+    let tmp = staging_dir(out);
+    let _ = std::fs::remove_dir_all(&tmp);
+    let result = (|| -> Result<T, SweepError> {
+        let value = compute(&tmp)?;
+        if target.exists() {
+            // An empty table directory (no part files): replaced.
+            std::fs::remove_dir(&target).map_err(|e| {
+                SweepError::io(format!("removing the empty {}", target.display()), e)
+            })?;
+        }
+        std::fs::rename(tmp.join(name), &target)
+            .map_err(|e| SweepError::io(format!("moving the {name} to {}", target.display()), e))?;
+        Ok(value)
+    })();
+    let _ = std::fs::remove_dir_all(&tmp);
+    result.map(Some)
 }
 
 /// The staging directory of this process's continuation, `DIR/.continuation-<pid>.tmp/`

@@ -292,17 +292,57 @@ pub fn verify_branch(
         ));
     }
     if let Some(model) = model {
-        let theirs = table
-            .metadata
-            .get(keys::MODEL)
-            .and_then(|m| serde_json::from_str::<serde_json::Value>(m).ok());
-        if theirs.as_ref() != Some(model) {
-            return Err(format!(
-                "{}: continued on another model than the dataset's (its {} differs)",
-                path.display(),
-                keys::MODEL
-            ));
-        }
+        same_model(path, &table.metadata, model)?;
     }
     Ok(())
+}
+
+/// `Err(why)` unless the file at `path`, with `metadata`, was computed on `model` (its
+/// `freeplay.model`, compared as JSON values).
+fn same_model(
+    path: &Path,
+    metadata: &std::collections::BTreeMap<String, String>,
+    model: &serde_json::Value,
+) -> Result<(), String> {
+    let theirs = metadata
+        .get(keys::MODEL)
+        .and_then(|m| serde_json::from_str::<serde_json::Value>(m).ok());
+    if theirs.as_ref() != Some(model) {
+        return Err(format!(
+            "{}: continued on another model than the dataset's (its {} differs)",
+            path.display(),
+            keys::MODEL
+        ));
+    }
+    Ok(())
+}
+
+/// Check the boundary part file at `path`: readable, at least one row, every row of curve
+/// `number`, of the bifurcation `kind` over `parameter_path`, continued on `model`.
+/// `Err(why)`: damaged or foreign.
+pub fn verify_boundary(
+    path: &Path,
+    number: usize,
+    kind: &str,
+    parameter_path: &str,
+    model: &serde_json::Value,
+) -> Result<(), String> {
+    let table = read_file::<super::boundaries::BoundaryRow>(path).map_err(|e| e.to_string())?;
+    if table.rows.is_empty() {
+        return Err(format!("{}: no rows", path.display()));
+    }
+    if let Some(r) = table
+        .rows
+        .iter()
+        .find(|r| r.curve != number as i64 || r.kind != kind || r.parameter_path != parameter_path)
+    {
+        return Err(format!(
+            "{}: a row of curve {} ({} over {}), the spec's boundaries[{number}] is {kind} over {parameter_path}",
+            path.display(),
+            r.curve,
+            r.kind,
+            r.parameter_path
+        ));
+    }
+    same_model(path, &table.metadata, model)
 }

@@ -14,7 +14,8 @@ use std::time::{Duration, Instant};
 use freeplay_core::family::FamilyCounts;
 
 use crate::dataset::scan::{
-    branches_state, lock_shard, remove_stale_temps, scan, tables, write_success, Existing,
+    boundaries_state, branches_state, lock_shard, remove_stale_temps, scan, tables, write_success,
+    Existing,
 };
 use crate::dataset::{part_path, remove_stale_staging, verify_part, Counts, MapRow};
 use crate::error::SweepError;
@@ -112,6 +113,8 @@ pub trait Observer: Sync {
     fn warning(&self, _message: &str) {}
     /// A step of the spec's continuation ([`crate::continuation::continue_into`]).
     fn continuation(&self, _event: &crate::continuation::ContinuationEvent<'_>) {}
+    /// A step of the spec's boundaries ([`crate::boundary::boundaries_into`]).
+    fn boundary(&self, _event: &crate::boundary::BoundaryEvent<'_>) {}
     /// Whether to stop (a user's interrupt in the Python package): polled before each
     /// task; tasks already started finish and their complete chunks are written, the
     /// rest is left for a resume.
@@ -191,7 +194,8 @@ pub fn run(
 
     // Nothing is written before this point. A complete dataset being resumed is not
     // written at all (read-only storage).
-    let branches_done = branches_state(out, sweep)?.complete();
+    let branches_done =
+        branches_state(out, sweep)?.complete() && boundaries_state(out, sweep)?.complete();
     let _lock = if pending.is_empty() && branches_done && out.join("_SUCCESS").exists() {
         // Best effort: on read-only storage the removal fails and nothing else is tried.
         for table in tables {
@@ -285,7 +289,9 @@ pub fn run(
     }
     // `_SUCCESS` only when every table is complete: a spec's `continuation` adds the
     // branches, computed after the last chunk (see `freeplay_sweep::finalize`).
-    let success = complete && branches_state(out, sweep)?.complete();
+    let success = complete
+        && branches_state(out, sweep)?.complete()
+        && boundaries_state(out, sweep)?.complete();
     if success {
         write_success(out, sweep, info.total_points, all.len())?;
     }

@@ -13,8 +13,8 @@ mod validate;
 
 pub use resolve::{Axis, Sweep, Variant, MAX_MODEL_AXES};
 pub use schema::{
-    AxisSpec, ContinuationSpec, Follow, Grid, IntegratorSpec, Kind, LyapunovSpec, SweepSpec,
-    DEFAULT_CHUNK_SIZE,
+    AxisSpec, BoundarySpec, ContinuationSpec, Follow, Grid, IntegratorSpec, Kind, LyapunovSpec,
+    SweepSpec, DEFAULT_CHUNK_SIZE,
 };
 
 #[cfg(test)]

@@ -223,6 +223,9 @@ impl Sweep {
         }
         // Several nonlinearities are simulated by `freeplay simulate` only.
         model.require_one_nonlinearity("a sweep")?;
+        for (i, b) in spec.boundaries.iter().enumerate() {
+            b.validate(i, &model)?;
+        }
         if spec.initial_dof == Some(NonlinearDof::Flap)
             && !matches!(model.structure, StructureSpec::TypicalSectionFlap(_))
         {

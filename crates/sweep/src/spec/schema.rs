@@ -69,6 +69,10 @@ pub struct SweepSpec {
     /// written to `DIR/branches/` as by `freeplay continue --output DIR`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub continuation: Option<ContinuationSpec>,
+    /// Stability boundaries to continue once the sweep is complete, written to
+    /// `DIR/boundaries/` (curve `i` = entry `i`) as by `freeplay boundary --out DIR`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub boundaries: Vec<BoundarySpec>,
     /// Resource limits raised for this sweep (each the larger of this and the CLI's, see
     /// [`freeplay_core::limits`]); not part of the fingerprint.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -194,6 +198,38 @@ impl ContinuationSpec {
             |[lo, hi]| (lo, hi),
         )
     }
+}
+
+/// A stability boundary to continue (`"boundaries"` entry), with the options of
+/// `freeplay boundary`: the bifurcation `kind` over the model field `parameter` in `range`,
+/// from one start (`from_run` or `from_df`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundarySpec {
+    /// `"fold"` or `"period_doubling"`.
+    pub bifurcation: String,
+    /// A numeric model field by its dotted path, e.g. `structure.pitch_stiffness`.
+    pub parameter: String,
+    /// The parameter's range `[LO, HI]`; it must hold the model's value, where the curve
+    /// starts.
+    pub range: [f64; 2],
+    /// Start from the orbit a time response settles on: `[U (m/s), α₀/s]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from_run: Option<[f64; 2]>,
+    /// Start from the describing-function LCO of this A/s (> 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from_df: Option<f64>,
+    /// Airspeed range of the branch and the curve, `[LO, HI]` m/s (default 0.5·U:1.5·U
+    /// of the start's U).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_range: Option<[f64; 2]>,
+    /// Points per direction of the curve at most.
+    #[serde(default = "default_boundary_points")]
+    pub max_points: usize,
+}
+
+fn default_boundary_points() -> usize {
+    freeplay_core::continuation::boundary::BoundaryOptions::default().max_points
 }
 
 /// Integrator settings; defaults are [`ResponseOptions::default`]'s.

@@ -1,9 +1,13 @@
 //! Checks of spec sections against the rest of the spec and the model: the
-//! continuation's starts and ranges, the Lyapunov settings.
+//! continuation's and the boundaries' starts and ranges, the Lyapunov settings.
 
-use freeplay_core::ModelSpec;
+use freeplay_core::continuation::boundary::{
+    check, BifurcationKind, BoundaryError, BoundaryOptions, Parameter,
+};
+use freeplay_core::continuation::{ContinuationError, ContinuationOptions};
+use freeplay_core::{ModelError, ModelSpec};
 
-use super::{ContinuationSpec, Kind, LyapunovSpec, SweepSpec};
+use super::{BoundarySpec, ContinuationSpec, Kind, LyapunovSpec, SweepSpec};
 use crate::error::SweepError;
 
 impl ContinuationSpec {
@@ -75,6 +79,112 @@ impl ContinuationSpec {
                 format!("A/s must be a finite number > 1 (A/s <= 1 stays inside the gap), got {a}"),
             ));
         }
+        Ok(())
+    }
+}
+
+impl BoundarySpec {
+    /// The bifurcation followed (`None`: not a kind's name).
+    pub fn kind(&self) -> Option<BifurcationKind> {
+        BifurcationKind::from_name(&self.bifurcation)
+    }
+
+    /// The parameter and its range.
+    pub fn parameter(&self) -> Parameter {
+        Parameter {
+            path: self.parameter.clone(),
+            range: (self.range[0], self.range[1]),
+        }
+    }
+
+    /// The options of its continuation, the speed range `speed_range` (the spec's, or the
+    /// start's default).
+    pub fn options(&self, speed_range: (f64, f64)) -> BoundaryOptions {
+        BoundaryOptions {
+            branch: ContinuationOptions {
+                speed_range,
+                ..ContinuationOptions::default()
+            },
+            max_points: self.max_points,
+            ..BoundaryOptions::default()
+        }
+    }
+
+    /// Check entry `i` against `model` (as `freeplay boundary` checks its options, before
+    /// anything is computed); errors name the field, `boundaries[i].range`.
+    pub(super) fn validate(&self, i: usize, model: &ModelSpec) -> Result<(), SweepError> {
+        let bad = |field: &str, m: String| SweepError::spec(&format!("boundaries[{i}]{field}"), m);
+        let names = || {
+            BifurcationKind::ALL
+                .iter()
+                .filter(|k| k.built())
+                .map(|k| format!("\"{}\"", k.name()))
+                .collect::<Vec<_>>()
+                .join(" or ")
+        };
+        let kind = self.kind().filter(|k| k.built()).ok_or_else(|| {
+            bad(
+                ".bifurcation",
+                format!("expected {}, got \"{}\"", names(), self.bifurcation),
+            )
+        })?;
+        if let Some(why) = freeplay_core::continuation::linear_law(model) {
+            return Err(bad("", why));
+        }
+        let speed_range = match (self.from_run, self.from_df) {
+            (Some([u, a0]), None) => {
+                if !(u.is_finite() && a0.is_finite() && u > 0.0 && a0 > 0.0) {
+                    return Err(bad(
+                        ".from_run",
+                        format!("airspeed and α₀/s must be > 0, got [{u}, {a0}]"),
+                    ));
+                }
+                let range = self
+                    .speed_range
+                    .map_or((0.5 * u, 1.5 * u), |[lo, hi]| (lo, hi));
+                if !(range.0..=range.1).contains(&u) {
+                    return Err(bad(
+                        ".from_run",
+                        format!(
+                            "{u} m/s lies outside the speed range {}:{}",
+                            range.0, range.1
+                        ),
+                    ));
+                }
+                range
+            }
+            (None, Some(a)) => {
+                if !(a.is_finite() && a > 1.0) {
+                    return Err(bad(
+                        ".from_df",
+                        format!("A/s must be a finite number > 1 (A/s <= 1 stays inside the gap), got {a}"),
+                    ));
+                }
+                self.speed_range
+                    .map_or(ContinuationOptions::default().speed_range, |[lo, hi]| {
+                        (lo, hi)
+                    })
+            }
+            _ => {
+                return Err(bad(
+                    "",
+                    "give exactly one start: \"from_run\" or \"from_df\"".into(),
+                ))
+            }
+        };
+        check(model, kind, &self.parameter(), &self.options(speed_range)).map_err(|e| match e {
+            BoundaryError::Range { problem } => bad(".range", problem),
+            BoundaryError::Continuation(ContinuationError::Option { field, problem }) => {
+                bad(&format!(".{field}"), problem)
+            }
+            BoundaryError::Model(ModelError::Invalid { field, problem })
+                if field == "nonlinearities" =>
+            {
+                bad("", format!("{field}: {problem}"))
+            }
+            BoundaryError::Model(e) => bad(".parameter", e.to_string()),
+            other => bad("", other.to_string()),
+        })?;
         Ok(())
     }
 }

@@ -21,18 +21,16 @@ use crate::{ModelError, ModelSpec};
 const STEP_ITERATIONS: usize = 12;
 const LOCATE_ITERATIONS: usize = 40;
 
-/// Continue the boundary of `kind` over `parameter` from the LCO `start` of `spec`: the
-/// branch through the start is continued in airspeed (`options.branch`) to its first
-/// bifurcation of the kind, which is located exactly on its defining system at the
-/// parameter's starting value (the model's) and then continued both ways in (p, U) by
-/// pseudo-arclength. The parameter's range must hold its starting value.
-pub fn boundary(
+/// The checks [`boundary`] makes before computing anything: the kind is built, the
+/// options are valid, the classified nonlinearity is on pitch, the parameter's field
+/// exists and its range holds the model's value (returned). A sweep spec's `boundaries`
+/// are validated by it.
+pub fn check(
     spec: &ModelSpec,
-    start: Start,
     kind: BifurcationKind,
     parameter: &Parameter,
     options: &BoundaryOptions,
-) -> Result<BoundaryCurve, BoundaryError> {
+) -> Result<f64, BoundaryError> {
     if !kind.built() {
         return Err(BoundaryError::NotBuilt(kind.name()));
     }
@@ -65,8 +63,25 @@ pub fn boundary(
             ),
         });
     }
+    Ok(p0)
+}
+
+/// Continue the boundary of `kind` over `parameter` from the LCO `start` of `spec`: the
+/// branch through the start is continued in airspeed (`options.branch`) to its first
+/// bifurcation of the kind, which is located exactly on its defining system at the
+/// parameter's starting value (the model's) and then continued both ways in (p, U) by
+/// pseudo-arclength. The parameter's range must hold its starting value.
+pub fn boundary(
+    spec: &ModelSpec,
+    start: Start,
+    kind: BifurcationKind,
+    parameter: &Parameter,
+    options: &BoundaryOptions,
+) -> Result<BoundaryCurve, BoundaryError> {
+    let p0 = check(spec, kind, parameter, options)?;
     let airfoil = crate::Airfoil::new(spec)?;
     let model = ParameterModel::new(spec, &parameter.path, airfoil.mach_at(start.velocity()))?;
+    let (lo, hi) = parameter.range;
     let p_scale = if p0 != 0.0 { p0.abs() } else { hi - lo };
     let (layout, y0, border) = locate(&model, kind, start, p0, p_scale, options)?;
     let first = point(&model, &layout, &y0, &border, 0)?;

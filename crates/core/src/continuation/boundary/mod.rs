@@ -55,7 +55,7 @@ use thiserror::Error;
 use super::{ContinuationError, ContinuationOptions, Orbit, OrbitSummary};
 use crate::ModelError;
 
-pub use curve::boundary;
+pub use curve::{boundary, check};
 
 /// The bifurcation a boundary follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
