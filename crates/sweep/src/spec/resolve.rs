@@ -233,6 +233,9 @@ impl Sweep {
         if let Some(c) = &spec.continuation {
             c.validate(&spec, &model, &velocities)?;
         }
+        for (i, b) in spec.boundaries.iter().enumerate() {
+            b.validate(i, &model)?;
+        }
         if spec.initial_dof == Some(NonlinearDof::Flap)
             && !matches!(model.structure, StructureSpec::TypicalSectionFlap(_))
         {
