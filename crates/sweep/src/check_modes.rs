@@ -254,6 +254,7 @@ mod tests {
             class: Some(class),
             period: None,
             pitch_amplitude_ratio: Some(1.0),
+            amplitude_ratios: Vec::new(),
             frequency_hz: None,
             largest_lyapunov: None,
             status: Status::Ok,
