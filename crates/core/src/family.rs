@@ -4,7 +4,7 @@
 //! | part | depends on | built once per |
 //! |---|---|---|
 //! | full-order `Q(k)` (the DLM lattice solutions, or Theodorsen) | aerodynamic geometry and options, Mach, `k` | aero key × (M, k) |
-//! | structure, modes, fictitious-mass basis ([`Airfoil`]) | the model without the freeplay law | airfoil key |
+//! | structure, modes, fictitious-mass basis ([`Airfoil`]) | the model without the freeplay law (and the `nonlinearities` entries' laws) | airfoil key |
 //! | Roger approximation of `Q̄(k) = φ_bᵀQφ_b` | the airfoil without the air density, and M | RFA key × M |
 //!
 //! The keys are the model's JSON with the fields a part does not depend on removed, so a
@@ -111,9 +111,19 @@ pub(crate) fn structure_geometry_key(s: &crate::structure::StructuralModel) -> S
     )
 }
 
-/// `spec` as JSON without the fields at `remove` (dotted paths).
+/// `spec` as JSON without the fields at `remove` (dotted paths) and without the laws of
+/// the `nonlinearities` entries (each keeps its `dof`, which the structure's switched
+/// spring depends on): no part depends on a law, as on `"freeplay"`, so a sweep over
+/// `nonlinearities.0.gap_deg` builds one airfoil, fit and table.
 pub(crate) fn key_without(spec: &ModelSpec, remove: &[&str]) -> String {
     let mut value = serde_json::to_value(spec).unwrap_or(Value::Null);
+    if let Some(Value::Array(list)) = value.get_mut("nonlinearities") {
+        for entry in list.iter_mut() {
+            if let Value::Object(map) = entry {
+                map.retain(|k, _| k == "dof");
+            }
+        }
+    }
     for path in remove {
         let mut parts: Vec<&str> = path.split('.').collect();
         let last = parts.pop().unwrap_or_default();

@@ -9,7 +9,8 @@ use crate::limits::Limits;
 
 impl ModelSpec {
     /// This model with the numeric field at the dotted `path` (`structure.pitch_stiffness`,
-    /// `freeplay.preload`) set to `value`, validated against the process-wide
+    /// `freeplay.preload`; an entry of the `nonlinearities` list by its 0-based index in
+    /// the list, `nonlinearities.1.gap_deg`) set to `value`, validated against the process-wide
     /// [`crate::limits::current`] limits. See [`ModelSpec::with_fields`].
     pub fn with_field(&self, path: &str, value: f64) -> Result<ModelSpec, ModelError> {
         self.with_fields(&[(path, value)], &crate::limits::current())
@@ -23,7 +24,10 @@ impl ModelSpec {
     /// makes a freeplay). A whole `value` is written as an integer, so integer fields such
     /// as `structure.elements` take it. Errors name the field: not a dotted path, not
     /// finite, not numeric (`aero.method is not a numeric field of the model (it is "dlm")`),
-    /// unknown to the model, or a value the model does not allow.
+    /// unknown to the model, or a value the model does not allow; for a list entry also an
+    /// index that is not a number or past the end (the list's length given), and a model
+    /// without the `nonlinearities` list (with the `"freeplay"` shorthand: use
+    /// `freeplay.gap_deg`). A list entry is never created.
     pub fn with_fields(
         &self,
         fields: &[(&str, f64)],
@@ -54,6 +58,18 @@ impl ModelSpec {
                     None => ModelError::Parse(f),
                 }
             }
+            // A list entry's field, named by validation as `nonlinearities[0].gap_deg`: by
+            // the path set.
+            ModelError::Invalid { field, problem } => match as_set(&field, fields) {
+                Some(path) => ModelError::invalid(path, problem),
+                None => ModelError::Invalid { field, problem },
+            },
+            ModelError::Parse(mut f) => {
+                if let Some(path) = as_set(&f.path, fields) {
+                    f.path = path.to_string();
+                }
+                ModelError::Parse(f)
+            }
             other => other,
         })
     }
@@ -82,7 +98,15 @@ fn set_number(json: &mut Value, path: &str, value: f64) -> Result<Option<String>
     let mut node = json;
     let mut created = None;
     for (depth, part) in parents.iter().enumerate() {
+        // A list's entry by its 0-based index (`nonlinearities.1.gap_deg`).
+        if let Value::Array(list) = node {
+            node = list_entry(list, &parts[..depth], part, path)?;
+            continue;
+        }
         let map = object(node, &parts[..depth])?;
+        if depth == 0 && *part == NONLINEARITIES && !map.contains_key(*part) {
+            return Err(no_list(map, path, last));
+        }
         if created.is_none() && !map.contains_key(*part) {
             created = Some(parts[..=depth].join("."));
         }
@@ -90,8 +114,87 @@ fn set_number(json: &mut Value, path: &str, value: f64) -> Result<Option<String>
             .entry(part.to_string())
             .or_insert_with(|| Value::Object(Map::new()));
     }
+    if node.is_array() {
+        return Err(ModelError::invalid(
+            path,
+            format!(
+                "is an entry of the list {}, not a numeric field: name a numeric field of an entry, as nonlinearities.0.gap_deg",
+                parents.join(".")
+            ),
+        ));
+    }
     put(object(node, parents)?, path, last, value)?;
     Ok(created)
+}
+
+/// The model's list of nonlinearities, whose entries are addressed by index.
+const NONLINEARITIES: &str = "nonlinearities";
+
+/// The entry `index` (a 0-based position) of `list`, the value at the path `at`; `path`
+/// names the field.
+fn list_entry<'a>(
+    list: &'a mut [Value],
+    at: &[&str],
+    index: &str,
+    path: &str,
+) -> Result<&'a mut Value, ModelError> {
+    let at = at.join(".");
+    let n = list.len();
+    let Ok(i) = index.parse::<usize>() else {
+        return Err(ModelError::invalid(
+            path,
+            format!("{index:?} is not an index of the list {at}: give an entry's 0-based position, e.g. {at}.0"),
+        ));
+    };
+    let entries = if n == 1 { "entry" } else { "entries" };
+    list.get_mut(i).ok_or_else(|| {
+        ModelError::invalid(
+            path,
+            format!(
+                "index {i} is out of range: {at} has {n} {entries} (indices 0 to {})",
+                n.saturating_sub(1)
+            ),
+        )
+    })
+}
+
+/// The error for a `nonlinearities.…` path on a model without the list (`model`, `path`,
+/// its `last` part): the `freeplay` shorthand's field, or none.
+fn no_list(model: &Map<String, Value>, path: &str, last: &str) -> ModelError {
+    let why = if model.contains_key("freeplay") {
+        format!("cannot be set: the model has no \"{NONLINEARITIES}\" list, it uses the \"freeplay\" shorthand (one on pitch): use freeplay.{last}")
+    } else {
+        format!(
+            "cannot be set: the model has no \"{NONLINEARITIES}\" list (give it in the model file)"
+        )
+    };
+    ModelError::invalid(path, why)
+}
+
+/// `field` of an error from the model's validation, which names a list's entry as
+/// `nonlinearities[1].gap_deg`, in the dotted form of the path set, when it is one of
+/// `fields`.
+fn as_set<'a>(field: &str, fields: &[(&'a str, f64)]) -> Option<&'a str> {
+    let dotted = field.replace('[', ".").replace(']', "");
+    fields
+        .iter()
+        .map(|(p, _)| *p)
+        .find(|p| dotted != field && *p == dotted)
+}
+
+impl ModelSpec {
+    /// The number at the dotted `path`, a list's entry by its 0-based index
+    /// (`nonlinearities.0.gap_deg`), as the model writes it; `None` when the path holds no
+    /// number (absent, or not numeric: [`ModelSpec::with_field`] says which).
+    pub fn field_number(&self, path: &str) -> Option<f64> {
+        let json = serde_json::to_value(self).ok()?;
+        path.split('.')
+            .try_fold(&json, |node, part| match node {
+                Value::Array(list) => list.get(part.parse::<usize>().ok()?),
+                _ => node.get(part),
+            })
+            .and_then(Value::as_f64)
+    }
 }
 
 /// `node`, the value at the path `at`, as an object.
@@ -288,5 +391,83 @@ mod tests {
             panic!("a flexible strip");
         };
         assert_eq!((strip.elements, strip.elastic_axis), (Some(4), 0.25));
+    }
+
+    /// Conner's section with the flap freeplay and, second, a pitch freeplay.
+    fn two_nonlinearities() -> ModelSpec {
+        let text = model_text("conner-1997").replace(
+            r#"[{ "dof": "flap", "gap_deg": 2.12 }]"#,
+            r#"[{ "dof": "flap", "gap_deg": 2.12 }, { "dof": "pitch", "gap_deg": 0.5 }]"#,
+        );
+        ModelSpec::from_json(&text).unwrap()
+    }
+
+    /// A `nonlinearities` entry by its 0-based index: set (a defaulted field too) and read.
+    #[test]
+    fn sets_and_gets_a_list_entry_by_index() {
+        let base = two_nonlinearities();
+        assert_eq!(base.field_number("nonlinearities.0.gap_deg"), Some(2.12));
+        assert_eq!(base.field_number("nonlinearities.1.gap_deg"), Some(0.5));
+        assert_eq!(base.field_number("nonlinearities.2.gap_deg"), None);
+        assert_eq!(base.field_number("nonlinearities.x.gap_deg"), None);
+        assert_eq!(base.field_number("structure.semichord"), Some(0.127));
+        let m = base.with_field("nonlinearities.1.gap_deg", 0.75).unwrap();
+        let list = m.nonlinearity_list();
+        assert_eq!((list[0].1.gap_deg, list[1].1.gap_deg), (2.12, 0.75));
+        assert_eq!(m.field_number("nonlinearities.1.gap_deg"), Some(0.75));
+        let mut want = base.clone();
+        want.nonlinearities.as_mut().unwrap()[1].law.gap_deg = 0.75;
+        assert_eq!(m, want);
+        let m = base.with_field("nonlinearities.0.preload", 1.5).unwrap();
+        assert_eq!(m.nonlinearity_list()[0].1.preload, 1.5);
+        let m = model("conner-1997")
+            .with_field("nonlinearities.0.gap_deg", 1.0)
+            .unwrap();
+        assert_eq!(m.nonlinearity().unwrap().1.gap_deg, 1.0);
+    }
+
+    /// Each wrong list path is named, with why.
+    #[test]
+    fn list_entry_errors_name_the_path() {
+        let base = two_nonlinearities();
+        let err = |m: &ModelSpec, path: &str| m.with_field(path, 1.0).unwrap_err().to_string();
+        assert_eq!(
+            err(&base, "nonlinearities.2.gap_deg"),
+            "nonlinearities.2.gap_deg index 2 is out of range: nonlinearities has 2 entries (indices 0 to 1)"
+        );
+        assert_eq!(
+            err(&model("conner-1997"), "nonlinearities.1.gap_deg"),
+            "nonlinearities.1.gap_deg index 1 is out of range: nonlinearities has 1 entry (indices 0 to 0)"
+        );
+        assert_eq!(
+            err(&base, "nonlinearities.flap.gap_deg"),
+            "nonlinearities.flap.gap_deg \"flap\" is not an index of the list nonlinearities: give an entry's 0-based position, e.g. nonlinearities.0"
+        );
+        assert_eq!(
+            err(&base, "nonlinearities.0.dof"),
+            "nonlinearities.0.dof is not a numeric field of the model (it is \"flap\")"
+        );
+        assert!(err(&base, "nonlinearities.0").starts_with(
+            "nonlinearities.0 is an entry of the list nonlinearities, not a numeric field"
+        ));
+        // The model's refusal names the path set, not `nonlinearities[0].gap_deg`.
+        let e = base
+            .with_field("nonlinearities.0.gap_deg", -1.0)
+            .unwrap_err();
+        assert_eq!(invalid(e).0, "nonlinearities.0.gap_deg");
+        let e = base.with_field("nonlinearities.0.gap", 1.0).unwrap_err();
+        let ModelError::Parse(e) = e else {
+            panic!("a parse error, got {e:?}");
+        };
+        assert!(e.path.starts_with("nonlinearities"), "{e}");
+        // No list: the freeplay shorthand's field, or none.
+        assert_eq!(
+            err(&model("rigid-ka2400"), "nonlinearities.0.gap_deg"),
+            "nonlinearities.0.gap_deg cannot be set: the model has no \"nonlinearities\" list, it uses the \"freeplay\" shorthand (one on pitch): use freeplay.gap_deg"
+        );
+        assert_eq!(
+            err(&model("typical-section-hodges"), "nonlinearities.0.gap_deg"),
+            "nonlinearities.0.gap_deg cannot be set: the model has no \"nonlinearities\" list (give it in the model file)"
+        );
     }
 }

@@ -125,6 +125,18 @@ impl<'a> Aero<'a> {
     }
 }
 
+/// `airfoil` with the spec of `variant`: its own half-gaps, as the airfoil is shared by
+/// the models that differ only in their laws (`nonlinearities.0.gap_deg`).
+fn with_spec(airfoil: &Arc<Airfoil>, variant: &crate::spec::Variant) -> Arc<Airfoil> {
+    if airfoil.spec == variant.model {
+        return airfoil.clone();
+    }
+    Arc::new(Airfoil {
+        spec: variant.model.clone(),
+        ..(**airfoil).clone()
+    })
+}
+
 /// One computed point.
 struct PointResult {
     row: MapRow,
@@ -199,22 +211,24 @@ impl Runner<'_> {
                 .spec
                 .initial_dof
                 .filter(|&d| d != airfoil.spec.nonlinear_dof());
-            let mut response = match (from, other_dof) {
-                (Some(x0), _) => {
-                    respond_from(&ss, x0, a0_ratio * reference_angle(&ss), &sweep.options)
-                }
-                // The axis displaces another DOF than the classified one: at rest with it
-                // displaced (as `simulate --initial DOF=RATIO`).
-                (None, Some(dof)) => {
-                    let (x0, largest) = displaced_start(&airfoil, &ss, &[(dof, a0_ratio)])
-                        .map_err(|e| SimulationError::Option {
-                            field: "initial_dof",
-                            problem: e.to_string(),
-                        })?;
-                    respond_from(&ss, &x0, largest, &sweep.options)
-                }
-                (None, None) => respond(airfoil.as_ref(), &ss, a0_ratio, &sweep.options),
-            }?;
+            let mut response =
+                match (from, other_dof) {
+                    (Some(x0), _) => {
+                        respond_from(&ss, x0, a0_ratio * reference_angle(&ss), &sweep.options)
+                    }
+                    // The axis displaces another DOF than the classified one: at rest with it
+                    // displaced (as `simulate --initial DOF=RATIO`).
+                    (None, Some(dof)) => {
+                        let own = with_spec(&airfoil, &sweep.variants[point.variant]);
+                        let (x0, largest) = displaced_start(&own, &ss, &[(dof, a0_ratio)])
+                            .map_err(|e| SimulationError::Option {
+                                field: "initial_dof",
+                                problem: e.to_string(),
+                            })?;
+                        respond_from(&ss, &x0, largest, &sweep.options)
+                    }
+                    (None, None) => respond(airfoil.as_ref(), &ss, a0_ratio, &sweep.options),
+                }?;
             if injection == Some(InjectionMode::Nan) {
                 response.pitch_amplitude_ratio = f64::NAN;
             }

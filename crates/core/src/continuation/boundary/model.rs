@@ -5,8 +5,6 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use serde_json::Value;
-
 use crate::aero::RationalApproximation;
 use crate::family::{fit_key, key_without};
 use crate::flutter::AeroTable;
@@ -38,12 +36,7 @@ const NOT_AIRFOIL: [&str; 1] = ["freeplay"];
 /// The number at the dotted `path` of `spec`; the error names the field.
 pub(crate) fn field_value(spec: &ModelSpec, path: &str) -> Result<f64, ModelError> {
     // Setting the field to itself checks the path (dotted, numeric, known to the model).
-    let json = serde_json::to_value(spec).unwrap_or(Value::Null);
-    let found = path
-        .split('.')
-        .try_fold(&json, |node, part| node.get(part))
-        .and_then(Value::as_f64);
-    match found {
+    match spec.field_number(path) {
         Some(v) => {
             spec.with_field(path, v)?;
             Ok(v)
