@@ -90,6 +90,14 @@ impl Airfoil {
         crate::convergence::truncates(self.structure.kind).then(|| self.basis.len())
     }
 
+    /// [`Airfoil::modes_used`] of an analysis at `order`: every DOF for the full order.
+    pub fn modes_used_at(&self, order: crate::flutter::Order) -> Option<usize> {
+        self.modes_used().map(|n| match order {
+            crate::flutter::Order::Reduced => n,
+            crate::flutter::Order::Full => self.structure.dofs(),
+        })
+    }
+
     /// The same airfoil with a complete basis (every DOF kept: the full-order model, no
     /// modal truncation), for validation of the reduced model (seed Fig. 8).
     pub fn full_order(&self) -> Result<Airfoil, ModelError> {

@@ -3,8 +3,8 @@
 //! The flexible strip's structure has `2·(elements + 1)` DOFs; the time-domain and
 //! frequency-domain models keep `n` fictitious-mass modes of them ([`crate::structure::FictitiousMassBasis`]).
 //! The seed keeps 4; the count that reproduces the full-order model depends on the model.
-//! The search raises `n` over [`mode_sequence`] (`first`, `first + step`, …, the full
-//! order) and at each count computes the quantities a user reads off the linear and the
+//! The search raises `n` over [`mode_sequence`] (`first`, `first + step`, … up to 16, then
+//! half as large again each step, and the full order) and at each count computes the quantities a user reads off the linear and the
 //! describing-function analyses:
 //!
 //! - the linear flutter speed and frequency (V-g, [`crate::flutter::vg()`]) and the static
@@ -18,10 +18,12 @@
 //!
 //! The change at step `i` is the largest relative change `|x_i − x_{i−1}|/|x_i|` of those
 //! quantities from the previous count (a quantity found at one count and not at the other
-//! counts as a change of 1). The chosen count is the first whose change is below the
-//! tolerance (`reduction.tolerance`, default 1e-3): it agrees with the next smaller count
-//! to the tolerance, and is the larger of the two. When no step converges the full order
-//! is chosen (it has no truncation). The rigid strip and the typical sections keep every
+//! counts as a change of 1; one found at neither, 0). The chosen count is the first whose
+//! change is below the tolerance (`reduction.tolerance`, default 1e-3): it agrees with the
+//! next smaller count to the tolerance, and is the larger of the two. A step at which no
+//! quantity is found at both counts (no flutter, divergence or DF LCO speed in range)
+//! measured nothing and does not converge ([`NOTHING_MEASURED`]). When no step converges
+//! the full order is chosen (it has no truncation), with `converged: false`. The rigid strip and the typical sections keep every
 //! DOF already (2 or 3 of them): there is nothing to converge and no search.
 //!
 //! The search is run once per model: [`cached`] keeps each result for the process, keyed
@@ -40,6 +42,10 @@ use crate::flutter::{divergence, vg, AeroTable, FlutterSystem, Order, VgOptions}
 use crate::model::ModelSpec;
 use crate::structure::{StructuralModel, StructureKind};
 use crate::Airfoil;
+
+/// The `changed_most` of a step at which no quantity (flutter, divergence, DF LCO speed)
+/// is found at both counts: its `change` is `null` and it does not converge.
+pub const NOTHING_MEASURED: &str = "nothing measured at both counts";
 
 /// Options of the search ([`mode_convergence`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -95,9 +101,11 @@ pub struct ConvergenceStep {
     pub divergence_speed: Option<f64>,
     /// Describing-function LCO speed at each amplitude ratio, m/s.
     pub lco_speeds: Vec<Option<f64>>,
-    /// Largest relative change from the previous count (`null` at the first).
+    /// Largest relative change from the previous count (`null` at the first, and when no
+    /// quantity is found at both counts).
     pub change: Option<f64>,
-    /// The quantity of that largest change (`flutter_speed`, `lco_speed A/s = 1.2`, …).
+    /// The quantity of that largest change (`flutter_speed`, `lco_speed A/s = 1.2`, …;
+    /// [`NOTHING_MEASURED`] when none is found at both counts).
     pub changed_most: Option<String>,
 }
 
@@ -118,16 +126,21 @@ impl ConvergenceStep {
         q
     }
 
-    /// The largest relative change of `self`'s quantities from `previous`'s, and its name.
-    fn change_from(&self, previous: &ConvergenceStep, ratios: &[f64]) -> (f64, String) {
+    /// The largest relative change of `self`'s quantities from `previous`'s, and its name;
+    /// `None` when no quantity is found at both counts (nothing measured: not converged).
+    fn change_from(&self, previous: &ConvergenceStep, ratios: &[f64]) -> Option<(f64, String)> {
         let mut worst = (0.0, String::new());
+        let mut measured = false;
         for ((name, now), (_, before)) in self
             .quantities(ratios)
             .into_iter()
             .zip(previous.quantities(ratios))
         {
             let change = match (now, before) {
-                (Some(a), Some(b)) => (a - b).abs() / a.abs(),
+                (Some(a), Some(b)) => {
+                    measured = true;
+                    (a - b).abs() / a.abs()
+                }
                 (None, None) => 0.0,
                 _ => 1.0,
             };
@@ -135,7 +148,8 @@ impl ConvergenceStep {
                 worst = (change, name);
             }
         }
-        worst
+        // A quantity found at one count only is a change of 1 (not converged) anyway.
+        (measured || worst.0 > 0.0).then_some(worst)
     }
 }
 
@@ -163,14 +177,26 @@ pub struct ModeConvergence {
     pub last_change: Option<f64>,
 }
 
-/// The counts tried for a structure of `dofs` DOFs: `first`, `first + step`, … below
-/// `dofs`, then `dofs` (e.g. 4, 6, 8, …, 18 for the seed's 8 beam elements).
+/// The count up to which [`mode_sequence`] grows by `step`; above it, by half the count.
+pub const LINEAR_UP_TO: usize = 16;
+
+/// The counts tried for a structure of `dofs` DOFs: `first`, `first + step`, … up to
+/// [`LINEAR_UP_TO`], then each half as large again as the one before (rounded up), below
+/// `dofs`, then `dofs`: 4, 6, 8, …, 18 for the seed's 8 beam elements; 4, 6, …, 16, 24,
+/// 36, 54, 81, 122, 183, 275, 402 for 200 elements (about `log₁.₅(dofs/16)` steps above 16,
+/// not `dofs/2`).
 pub fn mode_sequence(dofs: usize, first: usize, step: usize) -> Vec<usize> {
     let step = step.max(1);
-    let mut counts: Vec<usize> = (0..)
-        .map(|i| first.max(1) + i * step)
-        .take_while(|&n| n < dofs)
-        .collect();
+    let mut counts = Vec::new();
+    let mut n = first.max(1);
+    while n < dofs {
+        counts.push(n);
+        n = if n < LINEAR_UP_TO {
+            n + step
+        } else {
+            n + n.div_ceil(2)
+        };
+    }
     counts.push(dofs);
     counts
 }
@@ -203,6 +229,40 @@ pub fn modes_used(spec: &ModelSpec) -> Result<Option<usize>, ModelError> {
         return Ok(None);
     }
     Ok(Some(modes_for(spec, &structure)?.min(structure.dofs())))
+}
+
+/// The `modes_used` of an output of `spec` analysed at `order` (the key the CLI and the
+/// Python package add to the flexible strip's JSON of `modes`, `flutter`, `lco`, `study`,
+/// `simulate`, `continue`, `boundary`): [`modes_used`] for the reduced model, every DOF for
+/// the full order; `None` for the kinds that keep every DOF.
+pub fn modes_used_at(spec: &ModelSpec, order: Order) -> Result<Option<usize>, ModelError> {
+    let Some(n) = modes_used(spec)? else {
+        return Ok(None);
+    };
+    Ok(Some(match order {
+        Order::Reduced => n,
+        Order::Full => StructuralModel::from_spec(spec)?.dofs(),
+    }))
+}
+
+/// An output with the `modes_used` key after its own keys when `modes_used` is given
+/// (absent for the models that keep every DOF, whose JSON is then unchanged): what the
+/// CLI prints and the Python package returns.
+#[derive(Debug, Serialize)]
+pub struct WithModesUsed<'a, T: Serialize> {
+    /// The output.
+    #[serde(flatten)]
+    pub value: &'a T,
+    /// Its fictitious-mass modes ([`modes_used_at`], [`Airfoil::modes_used_at`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modes_used: Option<usize>,
+}
+
+impl<'a, T: Serialize> WithModesUsed<'a, T> {
+    /// `value` with `modes_used` when given.
+    pub fn new(value: &'a T, modes_used: Option<usize>) -> Self {
+        WithModesUsed { value, modes_used }
+    }
 }
 
 /// `spec` with `"converged"` modes replaced by the count chosen for it (unchanged when it
@@ -269,10 +329,14 @@ pub fn mode_convergence(
         let airfoil = Airfoil::assemble(spec, structure.clone(), aero.clone(), n, None)?;
         let mut step = step_at(&airfoil, &table, options)?;
         if let Some(previous) = steps.last() {
-            let (change, name) = step.change_from(previous, &options.amplitude_ratios);
-            step.change = Some(change);
-            step.changed_most = Some(name);
-            converged = change < options.tolerance;
+            match step.change_from(previous, &options.amplitude_ratios) {
+                Some((change, name)) => {
+                    step.change = Some(change);
+                    step.changed_most = Some(name);
+                    converged = change < options.tolerance;
+                }
+                None => step.changed_most = Some(NOTHING_MEASURED.to_string()),
+            }
         }
         steps.push(step);
         if converged {
@@ -332,5 +396,9 @@ mod tests {
         assert_eq!(mode_sequence(9, 4, 2), vec![4, 6, 8, 9]);
         assert_eq!(mode_sequence(2, 4, 2), vec![2]);
         assert_eq!(mode_sequence(4, 4, 2), vec![4]);
+        assert_eq!(
+            mode_sequence(402, 4, 2),
+            vec![4, 6, 8, 10, 12, 14, 16, 24, 36, 54, 81, 122, 183, 275, 402]
+        );
     }
 }

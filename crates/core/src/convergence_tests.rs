@@ -52,10 +52,12 @@ fn flutter_speed(airfoil: &Airfoil, order: Order, table: &AeroTable) -> f64 {
 
 /// Flexible K_α = 2400: `"converged"` chooses 10 modes (4 → 6 changes the DF LCO speed at
 /// A/s = 1.2 by 2.7 %, 6 → 8 by 0.15 %, 8 → 10 by 0.025 %: a regression pin of the
-/// search). Its flutter speed is the full order's within 0.1 % (measured 165.3907 vs
-/// 165.3901 m/s, 4e-6; the seed's 4 modes 1.3e-4). At 160 m/s from α₀/s = 2 the seed's
-/// 4 modes give a period-5 response of max|α|/s 13.79; the chosen count gives the LCO of
-/// the full order, max|α|/s within 1 % (measured 13.370 vs 13.372, 1.7e-4). ~12 s.
+/// search). The claim: its flutter speed is the full order's within 0.1 %, its
+/// max|α|/s within 1 %. Asserted: 10 × the measured errors. Flutter speed 165.3907 vs
+/// 165.3901 m/s (measured 3.8e-6, asserted 4e-5; the seed's 4 modes' 1.3e-4 fails that
+/// bound, asserted too). At 160 m/s from α₀/s = 2 the seed's 4 modes give a period-5
+/// response of max|α|/s 13.79; the chosen count gives the LCO of the full order (measured
+/// 13.370 vs 13.372, 1.7e-4, asserted 1.5e-3). ~12 s.
 #[test]
 fn converged_modes_reproduce_the_full_order_at_ka2400() {
     let airfoil = converged(2400);
@@ -72,7 +74,10 @@ fn converged_modes_reproduce_the_full_order_at_ka2400() {
         "flutter: {u} m/s ({} modes), full order {u_full} m/s",
         c.modes_used
     );
-    assert!((u - u_full).abs() < 1e-3 * u_full, "{u} vs {u_full}");
+    assert!((u - u_full).abs() < 4e-5 * u_full, "{u} vs {u_full}");
+    let u4 = flutter_speed(&airfoil.with_modes(4).unwrap(), Order::Reduced, &table);
+    eprintln!("flutter: {u4} m/s (4 modes)");
+    assert!((u4 - u_full).abs() > 4e-5 * u_full, "{u4} vs {u_full}");
     let (r, r_full) = (response(&airfoil, 160.0), response(&full, 160.0));
     let (a, a_full) = (r.pitch_amplitude_ratio, r_full.pitch_amplitude_ratio);
     eprintln!(
@@ -81,13 +86,14 @@ fn converged_modes_reproduce_the_full_order_at_ka2400() {
     );
     assert_eq!(r_full.class, Some(ResponseClass::Lco), "{}", r_full.note);
     assert_eq!(r.class, Some(ResponseClass::Lco), "{}", r.note);
-    assert!((a - a_full).abs() < 1e-2 * a_full, "{a} vs {a_full}");
+    assert!((a - a_full).abs() < 1.5e-3 * a_full, "{a} vs {a_full}");
 }
 
 /// Flexible K_α = 800: `"converged"` chooses 10 modes (4 → 6 changes the DF LCO speed at
-/// A/s = 1.2 by 3.3 %, 6 → 8 by 0.19 %, 8 → 10 by 0.032 %). ~14 s (two full-order runs). At 190 m/s from α₀/s = 2 the chosen count and
-/// the full order give the same periodic (period-2) response, max|α|/s within 1 %
-/// (measured 3.7555 vs 3.7554, 3e-5); at 200 m/s both are chaotic (the seed's 4 modes:
+/// A/s = 1.2 by 3.3 %, 6 → 8 by 0.19 %, 8 → 10 by 0.032 %). ~14 s (two full-order runs).
+/// At 190 m/s from α₀/s = 2 the chosen count and the full order give the same periodic
+/// (period-2) response, max|α|/s within the 1 % (measured 3.7555 vs 3.7554, 3e-5,
+/// asserted 3e-4: 10 × the measurement); at 200 m/s both are chaotic (the seed's 4 modes:
 /// a period-35 repeat), max|α|/s within 2 %: the largest excursion in the 1-s window of a
 /// chaotic response is not a converged quantity — over 6, 8, 10 modes and the full order it
 /// spreads over 4.89–4.97 (measured 4.893 vs 4.964, 1.44 %).
@@ -98,7 +104,7 @@ fn converged_modes_reproduce_the_full_order_at_ka800() {
     assert_eq!(c.modes_used, 10);
     let full = airfoil.full_order().unwrap();
     for (u, class, tolerance) in [
-        (190.0, ResponseClass::Periodic, 1e-2),
+        (190.0, ResponseClass::Periodic, 3e-4),
         (200.0, ResponseClass::Chaotic, 2e-2),
     ] {
         let (r, r_full) = (response(&airfoil, u), response(&full, u));

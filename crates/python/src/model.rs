@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use freeplay_core::aero::AeroSummary;
+use freeplay_core::convergence::{modes_used, modes_used_at, WithModesUsed};
 use freeplay_core::export::ExportedSystem;
 use freeplay_core::flutter::{
     flutter_analysis, lco_study, with_parameter, AeroTable, FlutterMethod, FlutterOptions,
@@ -96,11 +97,13 @@ impl Model {
         let f = compute(py, || {
             let model =
                 StructuralModel::from_spec(&self.spec).map_err(|e| Error::model(None, e))?;
-            freeplay_core::convergence::modes_for(&self.spec, &model)
+            let f = freeplay_core::convergence::modes_for(&self.spec, &model)
                 .and_then(|modes| NaturalFrequencies::new(&model, modes, &self.spec.reduction))
-                .map_err(|e| Error::model(Some(&self.label), e))
+                .map_err(|e| Error::model(Some(&self.label), e))?;
+            let n = modes_used(&self.spec).map_err(|e| Error::model(Some(&self.label), e))?;
+            Ok((f, n))
         })?;
-        to_python(py, &f)
+        to_python(py, &WithModesUsed::new(&f.0, f.1))
     }
 
     /// Section coefficients of rigid motion (c_l = L/(qc), c_m = M_EA/(qc²), per rad and
@@ -203,10 +206,11 @@ impl Model {
             let order = args::order(&order)?;
             let airfoil = self.airfoil()?;
             let system = FlutterSystem::new(&airfoil, order);
-            flutter_analysis(&system, &AeroTable::new(), &options)
-                .map_err(|e| Error::model(Some(&self.label), e))
+            let analysis = flutter_analysis(&system, &AeroTable::new(), &options)
+                .map_err(|e| Error::model(Some(&self.label), e))?;
+            Ok((analysis, airfoil.modes_used_at(order)))
         })?;
-        to_python(py, &analysis)
+        to_python(py, &WithModesUsed::new(&analysis.0, analysis.1))
     }
 
     /// Describing-function limit cycles (seed §2.1): for each pitch amplitude ratio A/s
@@ -242,10 +246,12 @@ impl Model {
                 order: args::order(&order)?,
                 refine_minimum: refine,
             };
-            lco_study(&self.airfoil()?, &AeroTable::new(), &ratios, &options)
-                .map_err(|e| Error::model(Some(&self.label), e))
+            let airfoil = self.airfoil()?;
+            let study = lco_study(&airfoil, &AeroTable::new(), &ratios, &options)
+                .map_err(|e| Error::model(Some(&self.label), e))?;
+            Ok((study, airfoil.modes_used_at(options.order)))
         })?;
-        to_python(py, &study)
+        to_python(py, &WithModesUsed::new(&study.0, study.1))
     }
 
     /// Natural frequencies (Hz) and V-g flutter and divergence speeds (m/s) against one
@@ -277,17 +283,23 @@ impl Model {
                 with_parameter(&self.spec, parameter, v)
                     .map_err(|e| Error::argument(name, format!("value {v}: {e}")))?;
             }
-            ParameterStudy::new(
+            let order = args::order(&order)?;
+            let model_error = |e| Error::model(Some(&self.label), e);
+            let study = ParameterStudy::new(
                 &self.spec,
                 parameter,
                 &values,
                 &AeroTable::new(),
-                args::order(&order)?,
+                order,
                 &VgOptions::default(),
             )
-            .map_err(|e| Error::model(Some(&self.label), e))
+            .map_err(model_error)?;
+            Ok((
+                study,
+                modes_used_at(&self.spec, order).map_err(model_error)?,
+            ))
         })?;
-        to_python(py, &study)
+        to_python(py, &WithModesUsed::new(&study.0, study.1))
     }
 
     /// The piecewise-linear state-space system at airspeed `velocity` (m/s, ≥ 0; 0 = in
@@ -419,9 +431,11 @@ impl Model {
             };
             let family = continuation::continue_family(&self.spec, &self.label, &request)?;
             let (rows, metadata) = continuation::branch_rows(&self.spec, &family)?;
-            Ok((family, rows, metadata))
+            let n = modes_used(&self.spec).map_err(|e| Error::model(Some(&self.label), e))?;
+            Ok(((family, n), rows, metadata))
         })?;
-        let report = to_python(py, &family.report(0, None))?;
+        let (family, n) = family;
+        let report = to_python(py, &WithModesUsed::new(&family.report(0, None), n))?;
         let table = arrow_table(py, &rows, &Shape::default(), &metadata)?;
         Ok((report, table))
     }

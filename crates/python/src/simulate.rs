@@ -2,6 +2,7 @@
 //! `freeplay simulate MODEL --velocity U --a0-ratio R --json [--out RUN.parquet]` computes
 //! it: the summary and the samples with the run file's metadata.
 
+use freeplay_core::convergence::WithModesUsed;
 use freeplay_core::response::ResponseOptions;
 use freeplay_core::run::{simulate_with, RunError, RunRequest, Start};
 use freeplay_core::simulate::{Integrator, Sample};
@@ -133,7 +134,10 @@ pub fn simulate(spec: &ModelSpec, label: &str, cache: &Cache, r: &Request) -> Re
         RunError::Model(m) => Error::model(None, m),
         other => runtime(&other),
     })?;
-    let summary = outcome.report().map_err(|e| runtime(&e))?;
+    // `modes_used` after the report's keys for a flexible model, as the CLI prints it.
+    let report = outcome.report().map_err(|e| runtime(&e))?;
+    let summary = serde_json::to_value(WithModesUsed::new(&report, airfoil.modes_used()))
+        .map_err(|e| runtime(&e))?;
     let sim = outcome.response.simulation;
     // Serialised as the CLI serialises them (`to_string` keeps the struct's key order).
     let text = |r: serde_json::Result<String>| r.map_err(|e| runtime(&e));

@@ -179,10 +179,7 @@ pub fn run(args: &Args) -> Result<()> {
     let analysis = flutter_analysis(&system, &AeroTable::new(), &options)
         .map_err(|e| model_error(&args.model, e))?;
     if args.json {
-        let modes_used = airfoil.modes_used().map(|n| match args.order {
-            OrderArg::Full => airfoil.structure.dofs(),
-            OrderArg::Reduced => n,
-        });
+        let modes_used = airfoil.modes_used_at(args.order.into());
         println!("{}", crate::modes_used::line(&analysis, modes_used)?);
         return Ok(());
     }

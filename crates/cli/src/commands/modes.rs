@@ -37,7 +37,7 @@ pub fn run(args: &Args) -> Result<()> {
     let modes = freeplay_core::convergence::modes_for(&spec, &model)?;
     let f = NaturalFrequencies::new(&model, modes, &spec.reduction)?;
     if args.json {
-        let modes_used = truncates(model.kind).then(|| modes.min(model.dofs()));
+        let modes_used = freeplay_core::convergence::modes_used(&spec)?;
         println!("{}", crate::modes_used::line(&f, modes_used)?);
         return Ok(());
     }
