@@ -57,6 +57,20 @@ fn modes_convergence_reports_the_search() {
     assert!(rigid.get("modes_used").is_none(), "{rigid}");
 }
 
+/// A sweep spec of the shipped model `model` at 140 and 160 m/s from α₀/s = 2 (2-s runs,
+/// the first second a transient).
+fn two_point_spec(name: &str, model: &str, kind: &str) -> serde_json::Value {
+    serde_json::json!({
+        "name": name,
+        "model": common::root().join(format!("sweeps/models/{model}.json")),
+        "kind": kind,
+        "velocity": {"values": [140.0, 160.0]},
+        "a0_ratio": {"values": [2.0]},
+        "duration": 2.0,
+        "transient": 1.0
+    })
+}
+
 /// The must-show of `--check-modes`: with the seed's 4 modes the flexible K_α = 2400
 /// model at 160 m/s from α₀/s = 2 is periodic (period 5), but lco with 8 modes and at the
 /// full order (core `response` and `convergence_tests`); the check reports the
@@ -64,16 +78,7 @@ fn modes_convergence_reports_the_search() {
 /// point (damped with all three) agrees.
 #[test]
 fn check_modes_reports_the_disagreement_at_160_m_s() {
-    let model = common::root().join("sweeps/models/flexible-ka2400.json");
-    let spec = serde_json::json!({
-        "name": "check-modes-ka2400",
-        "model": model,
-        "kind": "map",
-        "velocity": {"values": [140.0, 160.0]},
-        "a0_ratio": {"values": [2.0]},
-        "duration": 2.0,
-        "transient": 1.0
-    });
+    let spec = two_point_spec("check-modes-ka2400", "flexible-ka2400", "map");
     let spec = temp_file("check.json", &spec.to_string());
     let out_dir = spec.parent().unwrap().join("out");
     let out = run(&[
@@ -104,4 +109,34 @@ fn check_modes_reports_the_disagreement_at_160_m_s() {
     assert!(String::from_utf8_lossy(&status.stdout).contains(line));
     let status = run_json(&["sweep", "--status", out_dir.to_str().unwrap(), "--json"]);
     assert_eq!(status["mode_check"]["disagreements"], 1);
+}
+
+/// `check_modes` of a sweep it does not apply to (a bifurcation diagram, or a map from
+/// `initial_dof`) is refused when the spec is read, and `--check-modes` when it is parsed:
+/// exit 2 naming `check_modes`, before any point runs (no output directory).
+#[test]
+fn check_modes_is_refused_before_the_sweep_runs() {
+    let refused = |spec: &serde_json::Value, file: &str, extra: &[&str]| {
+        let spec = temp_file(file, &spec.to_string());
+        let out_dir = spec.parent().unwrap().join("out");
+        let mut args = vec![
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let out = run(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("check_modes"), "{err}");
+        assert!(!out_dir.exists(), "{err}");
+    };
+    let mut spec = two_point_spec("check-modes-bifurcation", "rigid-ka2400", "bifurcation");
+    spec["check_modes"] = 2.into();
+    refused(&spec, "check-bifurcation.json", &[]);
+    spec["kind"] = "map".into();
+    spec["initial_dof"] = "pitch".into();
+    spec.as_object_mut().unwrap().remove("check_modes");
+    refused(&spec, "check-initial-dof.json", &["--check-modes", "2"]);
 }

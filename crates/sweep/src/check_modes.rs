@@ -178,16 +178,27 @@ fn rerun(sweep: &Sweep, airfoil: &Airfoil, row: &MapRow) -> Rerun {
     }
 }
 
-/// Check `count` points of the complete map in `dir` of `sweep`, and write the result to
-/// `DIR/mode_check.json`.
-pub fn check_modes(sweep: &Sweep, dir: &Path, count: usize) -> Result<ModeCheck, SweepError> {
-    if sweep.spec.kind != crate::Kind::Map || sweep.spec.initial_dof.is_some() {
+/// Whether the check applies to a sweep of `kind` and `initial_dof`: a `"kind": "map"`
+/// from the classified DOF's displacement; else the spec error of `check_modes`, given
+/// when the spec is read or the option parsed, before anything runs.
+pub fn applicable(
+    kind: crate::Kind,
+    initial_dof: Option<freeplay_core::model::NonlinearDof>,
+) -> Result<(), SweepError> {
+    if kind != crate::Kind::Map || initial_dof.is_some() {
         return Err(SweepError::spec(
             "check_modes",
             "is for a \"kind\": \"map\" from the classified DOF's displacement (no initial_dof)"
                 .into(),
         ));
     }
+    Ok(())
+}
+
+/// Check `count` points of the complete map in `dir` of `sweep`, and write the result to
+/// `DIR/mode_check.json`.
+pub fn check_modes(sweep: &Sweep, dir: &Path, count: usize) -> Result<ModeCheck, SweepError> {
+    applicable(sweep.spec.kind, sweep.spec.initial_dof)?;
     let table = read_map(dir)?;
     let mut points = Vec::new();
     for i in choose(&table.rows, count) {
@@ -254,6 +265,7 @@ mod tests {
             class: Some(class),
             period: None,
             pitch_amplitude_ratio: Some(1.0),
+            amplitude_ratios: Vec::new(),
             frequency_hz: None,
             largest_lyapunov: None,
             status: Status::Ok,

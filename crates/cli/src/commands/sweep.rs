@@ -74,6 +74,10 @@ pub fn run(args: &Args) -> Result<()> {
     if !(args.log_interval.is_finite() && args.log_interval > 0.0) {
         return Err(InputError("--log-interval must be > 0".into()).into());
     }
+    if args.check_modes.is_some_and(|k| k > 0) {
+        // Refused before anything runs, as the spec's `check_modes` is when it is read.
+        freeplay_sweep::check_modes::applicable(sweep.spec.kind, sweep.spec.initial_dof)?;
+    }
     let out = out_dir(args, &sweep);
     let faults = match std::env::var(freeplay_sweep::faults::ENV_VAR) {
         Ok(text) => {

@@ -242,7 +242,15 @@ impl Sweep {
                     .into(),
             ));
         }
+        if spec.check_modes.is_some() {
+            crate::check_modes::applicable(spec.kind, spec.initial_dof)?;
+        }
         let axes = resolve_axes(&spec.axes)?;
+        // A "converged" model's count is chosen once, for the base model, before any
+        // point runs: every variant has that basis and no worker searches. The spec's
+        // model then gives the count, which the dataset's metadata and fingerprint carry;
+        // a model that gives a count (or keeps every DOF) is unchanged.
+        let model = freeplay_core::convergence::pinned(&model)?;
         let variants = variants(&model, &axes, &limits)?;
         let airfoil = Airfoil::new(&model)?;
         let model_json_value = serde_json::to_value(&model)?;
