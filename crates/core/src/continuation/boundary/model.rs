@@ -64,6 +64,9 @@ impl ParameterModel {
     /// The model of `base` over the field at `path`, its fits at Mach `mach`.
     pub(crate) fn new(base: &ModelSpec, path: &str, mach: f64) -> Result<Self, ModelError> {
         field_value(base, path)?;
+        // A "converged" count chosen once, for the base model (as a study's): every
+        // parameter value then has that basis, and no value searches again.
+        let base = &crate::convergence::pinned(base)?;
         let table = AeroTable::new();
         let airfoil = Airfoil::new(base)?;
         let rfa = airfoil.fit_rfa_with(mach, &table)?;
