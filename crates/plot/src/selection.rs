@@ -201,22 +201,9 @@ pub(crate) mod tests {
     /// A damped map row at `(u, a0)` with the axes' `parameters`.
     pub(crate) fn point(u: f64, a0: f64, parameters: &[f64]) -> MapRow {
         MapRow {
-            velocity: u,
-            a0_ratio: a0,
-            parameters: parameters.to_vec(),
-            branch: None,
             class: Some(ResponseClass::Damped),
-            period: None,
-            pitch_amplitude_ratio: None,
-            amplitude_ratios: Vec::new(),
-            frequency_hz: None,
-            largest_lyapunov: None,
             status: Status::Ok,
-            error: None,
-            steps: None,
-            switches: None,
-            note: None,
-            elapsed_s: 0.0,
+            ..MapRow::failed(u, a0, parameters.to_vec())
         }
     }
 

@@ -258,22 +258,10 @@ mod tests {
 
     fn row(class: ResponseClass) -> MapRow {
         MapRow {
-            velocity: 0.0,
-            a0_ratio: 0.0,
-            parameters: Vec::new(),
-            branch: None,
             class: Some(class),
-            period: None,
             pitch_amplitude_ratio: Some(1.0),
-            amplitude_ratios: Vec::new(),
-            frequency_hz: None,
-            largest_lyapunov: None,
             status: Status::Ok,
-            error: None,
-            steps: None,
-            switches: None,
-            note: None,
-            elapsed_s: 0.0,
+            ..MapRow::failed(0.0, 0.0, Vec::new())
         }
     }
 

@@ -354,22 +354,15 @@ mod tests {
 
     fn row(u: f64, a: f64, class: ResponseClass, amp: f64) -> MapRow {
         MapRow {
-            velocity: u,
-            a0_ratio: a,
-            parameters: Vec::new(),
-            branch: None,
             class: Some(class),
             period: Some(1),
             pitch_amplitude_ratio: Some(amp),
-            amplitude_ratios: Vec::new(),
             frequency_hz: Some(10.0),
-            largest_lyapunov: None,
             status: Status::Ok,
-            error: None,
             steps: Some(10),
             switches: Some(2),
-            note: None,
             elapsed_s: 0.1,
+            ..MapRow::failed(u, a, Vec::new())
         }
     }
 

@@ -464,24 +464,7 @@ mod tests {
         let (kv, rows) = crate::dataset::read_footer(&path).unwrap();
         assert_eq!(rows, 2);
         let metadata: Vec<(String, String)> = kv.into_iter().collect();
-        let row = MapRow {
-            velocity: 100.0,
-            a0_ratio: 1.0,
-            parameters: Vec::new(),
-            branch: None,
-            class: None,
-            period: None,
-            pitch_amplitude_ratio: None,
-            amplitude_ratios: Vec::new(),
-            frequency_hz: None,
-            largest_lyapunov: None,
-            status: crate::dataset::Status::Failed,
-            error: None,
-            steps: None,
-            switches: None,
-            note: None,
-            elapsed_s: 0.0,
-        };
+        let row = MapRow::failed(100.0, 1.0, Vec::new());
         crate::dataset::write_file(&path, &[row], &Default::default(), &metadata).unwrap();
         let status = finalize(&out, &sweep).unwrap();
         assert_eq!(

@@ -69,6 +69,32 @@ pub struct MapRow {
     pub elapsed_s: f64,
 }
 
+impl MapRow {
+    /// A point at `(velocity, a0_ratio)` with the axes' `parameters` and nothing measured,
+    /// marked [`Status::Failed`] until a result fills it in (how the sweep's runner starts
+    /// every row; a caller sets the fields it has with struct-update syntax).
+    pub fn failed(velocity: f64, a0_ratio: f64, parameters: Vec<f64>) -> MapRow {
+        MapRow {
+            velocity,
+            a0_ratio,
+            parameters,
+            branch: None,
+            class: None,
+            period: None,
+            pitch_amplitude_ratio: None,
+            amplitude_ratios: Vec::new(),
+            frequency_hz: None,
+            largest_lyapunov: None,
+            status: Status::Failed,
+            error: None,
+            steps: None,
+            switches: None,
+            note: None,
+            elapsed_s: 0.0,
+        }
+    }
+}
+
 /// One `DOUBLE` column per model-field axis: the `i`-th parameter of every row.
 pub(crate) fn axis_columns<R: 'static>(
     shape: &Shape,

@@ -159,22 +159,17 @@ fn stale_temp_names() {
 
 fn row(i: usize) -> MapRow {
     MapRow {
-        velocity: 100.0 + i as f64,
-        a0_ratio: 1.5,
-        parameters: Vec::new(),
-        branch: None,
         class: (i != 1).then_some(ResponseClass::Lco),
         period: (i == 2).then_some(2),
         pitch_amplitude_ratio: Some(2.5),
-        amplitude_ratios: Vec::new(),
         frequency_hz: (i != 1).then_some(20.0),
-        largest_lyapunov: None,
         status: if i == 1 { Status::Failed } else { Status::Ok },
         error: (i == 1).then(|| "boom".to_string()),
         steps: Some(1000),
         switches: Some(12),
         note: Some("symmetric".into()),
         elapsed_s: 0.25,
+        ..MapRow::failed(100.0 + i as f64, 1.5, Vec::new())
     }
 }
 

@@ -236,26 +236,18 @@ impl Runner<'_> {
         }));
         let elapsed_s = start.elapsed().as_secs_f64();
         let mut row = MapRow {
-            velocity,
-            a0_ratio,
-            parameters: sweep.variants[point.variant].values.clone(),
             branch: self.bifurcation.then_some(branch),
-            class: None,
-            period: None,
-            pitch_amplitude_ratio: None,
             amplitude_ratios: if self.amplitudes {
                 vec![None; sweep.amplitude_dofs().len()]
             } else {
                 Vec::new()
             },
-            frequency_hz: None,
-            largest_lyapunov: None,
-            status: Status::Failed,
-            error: None,
-            steps: None,
-            switches: None,
-            note: None,
             elapsed_s,
+            ..MapRow::failed(
+                velocity,
+                a0_ratio,
+                sweep.variants[point.variant].values.clone(),
+            )
         };
         let response = match outcome {
             Ok(Ok(r)) => r,
