@@ -67,6 +67,15 @@ class Model:
         or the describing-function LCO ``from_df`` = A/s, continued within ``speed_range``
         m/s: ``(report, branches)``, the ``freeplay continue --json`` dict and a pyarrow
         Table of the branch files' columns (branch 0 first, then the doubled ones)."""
+    def boundary(self, bifurcation: str, parameter: str, range: Tuple[float, float],
+                 from_run: Optional[Tuple[float, float]] = None,
+                 from_df: Optional[float] = None,
+                 speed_range: Optional[Tuple[float, float]] = None,
+                 max_points: int = 50) -> Tuple[Json, "pa.Table"]:
+        """The stability boundary of ``bifurcation`` ("fold", "period_doubling") over the
+        model field ``parameter`` (dotted path) in ``range``, from the LCO branch through
+        ``from_run`` = (U m/s, α₀/s) or ``from_df`` = A/s: ``(report, curve)``, the
+        ``freeplay boundary --json`` dict and a pyarrow Table of the curve file's columns."""
 
 def part_files(dir: PathLike, table: str) -> List[str]:
     """The part files of DIR/<table>/ in part order."""

@@ -12,8 +12,9 @@ def read(dir: PathLike, table: str = "map"):
     """The table ``table`` of the dataset directory ``dir`` as a ``pyarrow.Table``.
 
     ``table`` is "map" (one row per grid point: velocity in m/s, a0_ratio, class, ...),
-    "bifurcation" (the section points of the bifurcation diagram) or "branches" (the
-    continued LCO branches). The rows of every part file ``DIR/<table>/part-NNNNN.parquet``
+    "bifurcation" (the section points of the bifurcation diagram), "branches" (the
+    continued LCO branches) or "boundaries" (the continued stability boundaries, one
+    curve per part file). The rows of every part file ``DIR/<table>/part-NNNNN.parquet``
     in part order, as the CLI reads them; the schema's metadata is the first part's.
     Convert with ``pl.from_arrow(t)`` (polars) or ``t.to_pandas()``.
 

@@ -17,6 +17,20 @@ pub enum From {
     Df(f64),
 }
 
+impl From {
+    /// The start of the arguments `from_run` and `from_df`: exactly one must be given.
+    pub fn given(from_run: Option<(f64, f64)>, from_df: Option<f64>) -> Result<From, Error> {
+        match (from_run, from_df) {
+            (Some((u, a0)), None) => Ok(From::Run(u, a0)),
+            (None, Some(a)) => Ok(From::Df(a)),
+            _ => Err(Error::input(
+                None,
+                "give exactly one of from_run=(U, A0), from_df=A",
+            )),
+        }
+    }
+}
+
 /// A continuation to run.
 #[derive(Debug, Clone, Copy)]
 pub struct Request {
@@ -42,7 +56,7 @@ fn error(start: &str, e: ContinuationError) -> Error {
 }
 
 /// The start of `from`, named `from_run`/`from_df` in messages, checked.
-fn start(airfoil: &Airfoil, from: From) -> Result<(Start, &'static str), Error> {
+pub(crate) fn start(airfoil: &Airfoil, from: From) -> Result<(Start, &'static str), Error> {
     match from {
         From::Run(velocity, a0_ratio) => {
             if !(velocity.is_finite() && a0_ratio.is_finite() && velocity > 0.0 && a0_ratio > 0.0) {

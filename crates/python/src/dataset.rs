@@ -9,10 +9,10 @@ use crate::error::Error;
 use crate::guard::compute;
 
 /// The tables of a dataset directory.
-const TABLES: [&str; 3] = ["map", "bifurcation", "branches"];
+const TABLES: [&str; 4] = ["map", "bifurcation", "branches", "boundaries"];
 
-/// The part files of `DIR/<table>/` (`table` one of "map", "bifurcation", "branches")
-/// in part order, the order in which the CLI reads the rows.
+/// The part files of `DIR/<table>/` (`table` one of "map", "bifurcation", "branches",
+/// "boundaries") in part order, the order in which the CLI reads the rows.
 #[pyfunction]
 pub fn part_files(py: Python<'_>, dir: PathBuf, table: String) -> PyResult<Vec<PathBuf>> {
     compute(py, || {

@@ -7,6 +7,7 @@
 //! `freeplay.FreeplayError`, never an abort of the interpreter.
 
 mod args;
+mod boundary;
 mod cache;
 mod classify;
 mod continuation;

@@ -15,6 +15,7 @@ use freeplay_core::{Airfoil, ModelSpec};
 use pyo3::prelude::*;
 
 use crate::args;
+use crate::boundary;
 use crate::cache::Cache;
 use crate::continuation;
 use crate::convert::to_python;
@@ -413,16 +414,7 @@ impl Model {
         follow_period_doubling: bool,
     ) -> PyResult<(Py<PyAny>, Bound<'py, PyAny>)> {
         let (family, rows, metadata) = compute(py, || {
-            let from = match (from_run, from_df) {
-                (Some((u, a0)), None) => continuation::From::Run(u, a0),
-                (None, Some(a)) => continuation::From::Df(a),
-                _ => {
-                    return Err(Error::input(
-                        None,
-                        "give exactly one of from_run=(U, A0), from_df=A",
-                    ))
-                }
-            };
+            let from = continuation::From::given(from_run, from_df)?;
             let request = continuation::Request {
                 from,
                 speed_range,
@@ -437,6 +429,54 @@ impl Model {
         let (family, n) = family;
         let report = to_python(py, &WithModesUsed::new(&family.report(0, None), n))?;
         let table = arrow_table(py, &rows, &Shape::default(), &metadata)?;
+        Ok((report, table))
+    }
+
+    /// A stability boundary by two-parameter continuation, as `freeplay boundary`: the LCO
+    /// branch from `from_run` = (U m/s, α₀/s) or `from_df` = A/s is continued in airspeed
+    /// (within `speed_range` = (lo, hi) m/s, default 0.5·U to 1.5·U) to its first
+    /// `bifurcation` ("fold" or "period_doubling"), which is then followed in
+    /// (`parameter`, airspeed): `parameter` a numeric model field by its dotted path (e.g.
+    /// "structure.pitch_stiffness"), `range` = (lo, hi) in its units holding the model's
+    /// value, at most `max_points` points per direction. The model must have one
+    /// nonlinearity.
+    ///
+    /// Returns `(report, curve)`: the dict of `freeplay boundary --json` and a pyarrow
+    /// Table of the curve file's columns (`boundary --out DIR`'s
+    /// `DIR/boundaries/part-00000.parquet`: curve, point, kind, parameter_path, parameter,
+    /// velocity m/s, period s, frequency_hz, pitch_amplitude_ratio, signature,
+    /// test_function, state).
+    #[pyo3(signature = (bifurcation, parameter, range, from_run=None, from_df=None, speed_range=None, max_points=50))]
+    #[allow(clippy::too_many_arguments)]
+    fn boundary<'py>(
+        &self,
+        py: Python<'py>,
+        bifurcation: String,
+        parameter: String,
+        range: (f64, f64),
+        from_run: Option<(f64, f64)>,
+        from_df: Option<f64>,
+        speed_range: Option<(f64, f64)>,
+        max_points: usize,
+    ) -> PyResult<(Py<PyAny>, Bound<'py, PyAny>)> {
+        let (found, n) = compute(py, || {
+            let from = continuation::From::given(from_run, from_df)?;
+            let request = boundary::Request {
+                bifurcation: &bifurcation,
+                parameter: freeplay_core::continuation::boundary::Parameter {
+                    path: parameter.clone(),
+                    range,
+                },
+                from,
+                speed_range,
+                max_points,
+            };
+            let found = boundary::continue_boundary(&self.spec, &self.label, &request)?;
+            let n = modes_used(&self.spec).map_err(|e| Error::model(Some(&self.label), e))?;
+            Ok((found, n))
+        })?;
+        let report = to_python(py, &WithModesUsed::new(&found.report, n))?;
+        let table = arrow_table(py, &found.rows, &Shape::default(), &found.metadata)?;
         Ok((report, table))
     }
 }

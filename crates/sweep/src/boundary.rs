@@ -153,23 +153,29 @@ pub fn boundary(request: &BoundaryRequest<'_>) -> Result<Bounded, BoundaryRunErr
     };
     if let (Some(dir), Some(number)) = (request.output, number) {
         let model_json = serde_json::to_string(request.spec)?;
-        let summary = serde_json::json!({
-            "kind": bounded.curve.kind,
-            "parameter_path": bounded.curve.parameter_path,
-            "codim2": bounded.curve.codim2,
-            "stops": bounded.curve.stops,
-        });
         let path = write_boundary(
             dir,
             number,
             &bounded.curve,
             &model_json,
-            &summary.to_string(),
+            &summary_json(&bounded.curve),
         )
         .map_err(BoundaryRunError::Write)?;
         bounded.written = Some((number, path));
     }
     Ok(bounded)
+}
+
+/// The curve's summary as its file's metadata holds it: the kind, the parameter's path,
+/// the codim-2 points and the stops.
+pub fn summary_json(curve: &BoundaryCurve) -> String {
+    serde_json::json!({
+        "kind": curve.kind,
+        "parameter_path": curve.parameter_path,
+        "codim2": curve.codim2,
+        "stops": curve.stops,
+    })
+    .to_string()
 }
 
 /// What [`boundaries_into`] reports as it goes (to [`Observer::boundary`]).

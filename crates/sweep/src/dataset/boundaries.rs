@@ -138,6 +138,16 @@ pub fn next_curve(dir: &Path) -> Result<u32, SweepError> {
         })
 }
 
+/// A boundary file's key–value metadata: the version, the model (`model_json`) and the
+/// curve's summary (`summary_json`, [`crate::boundary::summary_json`]).
+pub fn boundary_metadata(model_json: &str, summary_json: &str) -> Vec<(String, String)> {
+    vec![
+        (keys::VERSION.to_string(), crate::VERSION.to_string()),
+        (keys::MODEL.to_string(), model_json.to_string()),
+        (keys::BOUNDARY.to_string(), summary_json.to_string()),
+    ]
+}
+
 /// Write `curve` to `DIR/boundaries/part-NNNNN.parquet` (`NNNNN` = `number`) atomically,
 /// with the model (`model_json`), the curve's summary (`summary_json`: its codim-2 points
 /// and stops) and the version as metadata; creates the directories. Returns the path.
@@ -151,11 +161,7 @@ pub fn write_boundary(
     let table = dir.join(BoundaryRow::TABLE);
     std::fs::create_dir_all(&table)
         .map_err(|e| SweepError::io(format!("creating {}", table.display()), e))?;
-    let metadata = vec![
-        (keys::VERSION.to_string(), crate::VERSION.to_string()),
-        (keys::MODEL.to_string(), model_json.to_string()),
-        (keys::BOUNDARY.to_string(), summary_json.to_string()),
-    ];
+    let metadata = boundary_metadata(model_json, summary_json);
     let rows = BoundaryRow::of(number, curve);
     write_part(dir, number as usize, &rows, &Shape::default(), &metadata)
 }

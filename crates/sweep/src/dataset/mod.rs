@@ -73,7 +73,7 @@ mod table;
 mod verify;
 
 pub use bifurcation::BifurcationRow;
-pub use boundaries::{next_curve, read_boundaries, write_boundary, BoundaryRow};
+pub use boundaries::{boundary_metadata, next_curve, read_boundaries, write_boundary, BoundaryRow};
 pub use branches::{next_branch, write_branch, write_branch_with, BranchMetadata, BranchRow};
 pub use column::{Column, ColumnType, Fields, Getter, Value};
 pub use file::{is_stale_temp, process_alive, read_footer, sync_dir, temp_pid, write_atomic};
