@@ -114,21 +114,8 @@ fn boundary_follows_the_period_doubling_curve() {
         "--json",
     ]);
     assert_eq!(v["kind"], "period_doubling");
-    let points = v["points"].as_array().unwrap();
-    assert_eq!(points.len(), 5, "{v}");
-    let start = points.iter().find(|p| p["point"] == 0).unwrap();
-    assert_eq!(start["parameter"].as_f64().unwrap(), 1200.0);
-    let u = start["velocity"].as_f64().unwrap();
+    let u = five_points_around(&v, 1200.0, "U G");
     assert!((u - 160.56638825).abs() < 1e-6, "{u}");
-    assert!(points.iter().all(|p| p["signature"] == "U G"));
-    assert!(points
-        .iter()
-        .all(|p| p["test_function"].as_f64().unwrap().abs() < 1e-10));
-    let k: Vec<f64> = points
-        .iter()
-        .map(|p| p["parameter"].as_f64().unwrap())
-        .collect();
-    assert!(k[0] < 1200.0 && k[4] > 1200.0, "{k:?}");
     let rows = common::rows(&dir, "boundaries");
     assert_eq!(rows.len(), 5);
     for row in &rows {
@@ -136,6 +123,55 @@ fn boundary_follows_the_period_doubling_curve() {
         assert_eq!(kind, parquet::record::Field::Str("period_doubling".into()));
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The grazing curve over `structure.pitch_stiffness` of the rigid K_α = 800 section from
+/// its `U G` orbit at 190 m/s (α₀/s = 1): the point at the model's K_α is the grazing the
+/// branch locates (186.9246 m/s, as the continuation row's), every point a `U G` orbit
+/// whose gap dip lies on the edge (its test function, the distance over s, below 1e-10).
+#[test]
+fn boundary_follows_the_grazing_curve() {
+    let model = common::root().join("sweeps/models/rigid-ka800.json");
+    let v = run_json(&[
+        "boundary",
+        model.to_str().unwrap(),
+        "--from-run",
+        "190,1",
+        "--bifurcation",
+        "grazing",
+        "--parameter",
+        "structure.pitch_stiffness",
+        "--range",
+        "700:900",
+        "--speed-range",
+        "170:195",
+        "--max-points",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(v["kind"], "grazing");
+    let u = five_points_around(&v, 800.0, "U G");
+    assert!((u - 186.9246).abs() < 1e-4, "{u}");
+}
+
+/// A curve of 5 points (`--max-points 2`) of `signature` through the model's `p0`, each
+/// with its test function below 1e-10 (the corrector's tolerance), the parameter running
+/// from below `p0` to above it; the airspeed at `p0`.
+fn five_points_around(v: &serde_json::Value, p0: f64, signature: &str) -> f64 {
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 5, "{v}");
+    let start = points.iter().find(|p| p["point"] == 0).unwrap();
+    assert_eq!(start["parameter"].as_f64().unwrap(), p0);
+    assert!(points.iter().all(|p| p["signature"] == signature));
+    assert!(points
+        .iter()
+        .all(|p| p["test_function"].as_f64().unwrap().abs() < 1e-10));
+    let k: Vec<f64> = points
+        .iter()
+        .map(|p| p["parameter"].as_f64().unwrap())
+        .collect();
+    assert!(k[0] < p0 && k[4] > p0, "{k:?}");
+    start["velocity"].as_f64().unwrap()
 }
 
 /// Bad arguments exit 2 naming the option or field: a kind not built, an unknown kind, a
@@ -146,7 +182,6 @@ fn boundary_bad_arguments_exit_2() {
     let file = common::temp_file("boundary-not-a-dir", "x");
     for (args, needle) in [
         (vec!["--bifurcation", "neimark_sacker"], "not built"),
-        (vec!["--bifurcation", "grazing"], "not built"),
         (vec!["--bifurcation", "hopf"], "--bifurcation"),
         (vec!["--range", "100:200"], "does not hold"),
         (vec!["--range", "100"], "--range"),

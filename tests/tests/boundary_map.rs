@@ -7,30 +7,31 @@ use std::collections::BTreeMap;
 use common::{f64_of, root, rows, str_of};
 
 /// The fold curve over `structure.pitch_stiffness` of the rigid K_α = 2400 section (from
-/// the 160 m/s LCO, `max_points` 60: 72 points, K_α 1446 … 3275; the spec's own
-/// `boundaries`, `DIR/boundaries/`) lies on the
-/// boundary of the shipped K_α × U map `sweeps/pitch-stiffness-map.json` (its freeplay
-/// half, `inner_stiffness_ratio` 0: 20 K_α × 30 speeds 100 … 290 m/s at α₀/s = 3). On every
-/// K_α row of the map within the curve's K_α range (12 rows, K_α 1550 … 3200, fold
-/// 147.769 … 149.240 m/s),
-/// with U_fold(K_α) interpolated linearly along the curve:
-/// - below the curve by more than one grid step (190/29 m/s) no point oscillates (no `lco`,
-///   `periodic` or `chaotic`): the time domain's lowest LCO speed is not below the onset
-///   (the map's α₀/s = 3 is the only start it has; the curve is exact for every start);
-/// - above it the map has LCOs (class `lco`) at some speed, where the stable branch exists
-///   (the lowest 152.4 … 178.6 m/s).
-///
-/// The map's own lowest oscillating speed on a row may lie several steps above the curve
-/// (α₀/s = 3 misses the LCO's basin near the fold): that is the brute force's
-/// start-dependence the curve is free of, and is not asserted.
+/// the 160 m/s LCO, `max_points` 40: 52 points, K_α 1558 … 3275; the spec's own
+/// `boundaries`, `DIR/boundaries/`) lies on the boundary of a small brute-force map near it,
+/// `tests/data/boundary-fold-map.json` (6 K_α 1700 … 3200 × 13 speeds 144 … 156 m/s, step
+/// 1 m/s, × α₀/s 2.6, 3.2, 4, 7; 2-s records). With U_fold(K_α) interpolated linearly along
+/// the curve (fold 147.921 … 149.240 m/s on these rows):
+/// - below the curve by more than one grid step no point oscillates (no `lco`, `periodic`
+///   or `chaotic`) from any start, on all 6 rows: the time domain's lowest LCO speed is not
+///   below the onset;
+/// - above it the map has LCOs from some α₀/s where the stable branch exists: on the rows
+///   K_α 1700 … 2600 the lowest `lco` point lies within two grid steps above the curve
+///   (measured: 0.08, 0.78, 0.51, 1.24 m/s above it; from α₀/s 3.2, 7, 3.2, 2.6
+///   respectively). The starts were chosen by a finer exploration (α₀/s 2.0 … 10): the
+///   stable LCO's basin in starts from rest is thin near the fold and moves with K_α and U
+///   (at 149.5 m/s, K_α = 2400, none of α₀/s 2, 3, 4, 7, 10 reaches it; at 151 m/s 3 and
+///   10 do). At K_α 2900 the lowest LCO from these starts is 4.0 m/s above the curve and at
+///   3200 none is found up to 156 m/s: not asserted (the brute force's start-dependence
+///   the curve is free of).
 #[test]
 fn the_fold_curve_over_pitch_stiffness_bounds_the_map() {
     let out = std::env::temp_dir().join(format!("freeplay-e2e-bmap-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let spec = root().join("sweeps/pitch-stiffness-map.json");
+    let spec = root().join("tests/data/boundary-fold-map.json");
     common::sweep_quietly(&spec, &out.join("map"));
     // The spec's own `boundaries`: the fold curve over K_α from the 160 m/s LCO (the
-    // start of `common::FOLD_OVER_PITCH_STIFFNESS`), K_α 500:3350, 100:250 m/s, 60 points.
+    // start of `common::FOLD_OVER_PITCH_STIFFNESS`), K_α 1500:3300, 100:250 m/s, 40 points.
     let curve = rows(&out.join("map"), "boundaries");
     let mut fold: Vec<(f64, f64)> = curve
         .iter()
@@ -48,19 +49,16 @@ fn the_fold_curve_over_pitch_stiffness_bounds_the_map() {
         let (a, b) = (fold[i - 1], fold[i]);
         a.1 + (b.1 - a.1) * (k - a.0) / (b.0 - a.0)
     };
-    // K_α → [(U, class)] of the freeplay half of the map.
+    // K_α → [(U, class)] of the map, every start.
     let mut map: BTreeMap<u64, Vec<(f64, String)>> = BTreeMap::new();
     for row in rows(&out.join("map"), "map") {
-        if f64_of(&row, "freeplay.inner_stiffness_ratio") != 0.0 {
-            continue;
-        }
         let k = f64_of(&row, "structure.pitch_stiffness");
         map.entry(k.to_bits())
             .or_default()
             .push((f64_of(&row, "velocity"), str_of(&row, "class")));
     }
-    let step = 190.0 / 29.0;
-    let mut checked = 0;
+    let step = 1.0;
+    let (mut checked, mut above) = (0, 0);
     for (bits, points) in &map {
         let k = f64::from_bits(*bits);
         if !(k_lo..=k_hi).contains(&k) {
@@ -79,9 +77,16 @@ fn the_fold_curve_over_pitch_stiffness_bounds_the_map() {
             .map(|p| p.0)
             .reduce(f64::min);
         eprintln!("K_α {k:7.1}: fold {onset:.3} m/s, lowest map LCO {lowest_lco:?}");
-        assert!(lowest_lco.is_some(), "K_α {k}: no LCO above {onset}");
+        if k <= 2600.0 {
+            let lowest = lowest_lco.unwrap_or(f64::INFINITY);
+            assert!(
+                lowest <= onset + 2.0 * step,
+                "K_α {k}: lowest LCO {lowest} not within two steps above {onset}"
+            );
+            above += 1;
+        }
         checked += 1;
     }
-    assert!(checked >= 10, "{checked} rows");
+    assert_eq!((checked, above), (6, 4));
     let _ = std::fs::remove_dir_all(&out);
 }

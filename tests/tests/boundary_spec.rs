@@ -108,7 +108,7 @@ fn a_bad_boundaries_entry_exits_2_naming_the_field() {
             "boundaries[0].range",
         ),
         (
-            FOLD.replace("\"fold\"", "\"grazing\""),
+            FOLD.replace("\"fold\"", "\"hopf\""),
             "boundaries[0].bifurcation",
         ),
         (

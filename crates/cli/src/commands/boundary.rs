@@ -64,10 +64,16 @@ pub fn run(args: &Args) -> Result<()> {
         ))
     })?;
     if !kind.built() {
+        let built: Vec<&str> = BifurcationKind::ALL
+            .iter()
+            .filter(|k| k.built())
+            .map(|k| k.name())
+            .collect();
         return Err(InputError(format!(
-            "--bifurcation {}: the {} boundary is not built yet (only fold and period_doubling are)",
+            "--bifurcation {}: the {} boundary is not built yet (built: {})",
             kind.name(),
-            kind.name()
+            kind.name(),
+            built.join(", ")
         ))
         .into());
     }

@@ -633,3 +633,25 @@ pub(super) fn rephased(
     }
     reframe(airfoil, rfa, &new, t[t.len() - 1])
 }
+
+/// The interior extremum of α on segment `k` of `orbit` that moves towards the edge of
+/// region `into` (the `Appearing { segment: k, into }` contact), the one nearest that
+/// edge: its time from the segment's start, s, and its margin (its signed distance to the
+/// edge over s). `None` when the segment has no such extremum. A boundary's grazing curve
+/// starts from it.
+pub(crate) fn extremum_towards(
+    ss: &StateSpace,
+    orbit: &Orbit,
+    k: usize,
+    into: Region,
+) -> Option<(f64, f64)> {
+    let region = orbit.segments[k].region;
+    extrema(ss, orbit, k)
+        .into_iter()
+        .filter_map(|(t, alpha, maximum)| {
+            extremum_margin(ss, region, alpha, maximum)
+                .filter(|&(_, to)| to == into)
+                .map(|(margin, _)| (t, margin))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}

@@ -9,6 +9,7 @@ use super::super::start::from_maximum;
 use super::super::{follow, grazing, BranchPoint, Orbit, Start};
 use super::corrector::{newton, Corrected};
 use super::fold::{Border, Layout};
+use super::graze::{edge_distance, Graze};
 use super::model::{field_value, ParameterModel};
 use super::system::{condition_matrix, defining_system, test_value};
 use super::{
@@ -20,6 +21,9 @@ use crate::{ModelError, ModelSpec};
 /// Newton iterations of a corrector step and of the first location.
 const STEP_ITERATIONS: usize = 12;
 const LOCATE_ITERATIONS: usize = 40;
+/// A grazing curve's own contact counts as held while its margin is above −1e-8 (the
+/// corrector holds it to 1e-10).
+const HELD: f64 = 1e-8;
 
 /// The checks [`boundary`] makes before computing anything: the kind is built, the
 /// options are valid, the classified nonlinearity is on pitch, the parameter's field
@@ -165,6 +169,14 @@ fn locate(
     };
     let i = nearest.ok_or_else(no_bifurcation)?;
     let velocity = branch.points[i].summary.velocity;
+    if kind == BifurcationKind::Grazing {
+        return locate_grazing(model, &branch.points, i, p0, p_scale).and_then(|found| {
+            found.ok_or(BoundaryError::NotLocated {
+                kind: name,
+                velocity,
+            })
+        });
+    }
     let candidates: Vec<Orbit> = match kind {
         BifurcationKind::PeriodDoubling => {
             // The located doubling between points i − 1 and i (its airspeed between
@@ -196,6 +208,7 @@ fn locate(
             template: orbit.clone(),
             p_scale,
             condition: kind,
+            graze: None,
         };
         let y = layout.point(&orbit, p0);
         let m = layout.m();
@@ -218,6 +231,72 @@ fn locate(
         kind: name,
         velocity,
     })
+}
+
+/// The grazing point `i` of a branch at `p0` located on the grazing system: from the
+/// orbit of that point or of a neighbour of its signature (the family smooth through the
+/// contact), the interior extremum nearest an edge it moves towards (the contact), then
+/// Newton's method on the shooting equations and the contact's two conditions at `p0`
+/// (`graze.rs`). `None` when no candidate converges.
+fn locate_grazing(
+    model: &ParameterModel,
+    points: &[BranchPoint],
+    i: usize,
+    p0: f64,
+    p_scale: f64,
+) -> Result<Option<(Layout, DVector<f64>, Border)>, BoundaryError> {
+    let (airfoil, rfa) = model.at(p0)?;
+    let signature = &points[i].summary.signature;
+    let candidates = [Some(i), i.checked_sub(1), Some(i + 1)]
+        .into_iter()
+        .flatten()
+        .filter_map(|j| points.get(j))
+        .filter(|p| &p.summary.signature == signature)
+        .filter_map(|p| orbit_of(&airfoil, &rfa, p))
+        .filter(|o| &o.signature() == signature);
+    for orbit in candidates {
+        let ss = system_at(&airfoil, &rfa, orbit.velocity)?;
+        // The contact: the appearing extremum nearest its edge.
+        let contact = grazing::margins(&ss, &orbit)
+            .into_iter()
+            .filter_map(|m| match m.contact {
+                grazing::Contact::Appearing { segment, into } => Some((segment, into, m.value)),
+                _ => None,
+            })
+            .min_by(|a, b| a.2.abs().total_cmp(&b.2.abs()));
+        let Some((segment, into, _)) = contact else {
+            continue;
+        };
+        let Some((t, _)) = grazing::extremum_towards(&ss, &orbit, segment, into) else {
+            continue;
+        };
+        let sc = Scaling::of(&orbit);
+        let layout = Layout {
+            sc,
+            template: orbit.clone(),
+            p_scale,
+            condition: BifurcationKind::Grazing,
+            graze: Some(Graze { segment, into }),
+        };
+        let mut y = layout.point(&orbit, p0).push(0.0);
+        let m = layout.m();
+        y[m + 2] = t / orbit.period();
+        // The grazing system has no border: an empty one is carried along.
+        let border = Border {
+            b: DVector::zeros(0),
+            c: DVector::zeros(0),
+        };
+        let mut row = DVector::zeros(m + 3);
+        row[m + 1] = 1.0;
+        if let Some(c) = newton(model, &layout, &border, &y, &row, LOCATE_ITERATIONS)? {
+            let layout = Layout {
+                template: layout.orbit(&c.y).0,
+                ..layout
+            };
+            return Ok(Some((layout, c.y, c.border)));
+        }
+    }
+    Ok(None)
 }
 
 /// The orbit of a branch point, from its start state (a pitch maximum) cut at the band
@@ -249,6 +328,10 @@ fn watch(
     layout: &Layout,
     y: &DVector<f64>,
 ) -> Result<Option<(Border, f64)>, BoundaryError> {
+    if layout.condition == BifurcationKind::Grazing {
+        // Not watched: a fold or a doubling on a grazing curve is not reported.
+        return Ok(None);
+    }
     let kind = watched(layout.condition);
     let a = condition_matrix(kind, model, layout, y)?;
     let Some(border) = Border::of(&a) else {
@@ -268,7 +351,7 @@ fn curve_tangent(
         return Ok(None);
     };
     let mut seed = DVector::zeros(y.len());
-    seed[y.len() - 1] = 1.0;
+    seed[layout.m() + 1] = 1.0;
     Ok(tangent(&j, &seed))
 }
 
@@ -283,7 +366,10 @@ fn point(
     let (orbit, p) = layout.orbit(y);
     let (airfoil, rfa) = model.at(p)?;
     let ss = system_at(&airfoil, &rfa, orbit.velocity)?;
-    let g = test_value(layout.condition, model, layout, border, y)?.map_or(f64::NAN, |t| t.0);
+    let g = match layout.condition {
+        BifurcationKind::Grazing => edge_distance(model, layout, y)?,
+        kind => test_value(kind, model, layout, border, y)?.map_or(f64::NAN, |t| t.0),
+    };
     Ok(BoundaryPoint {
         point: index,
         parameter: p,
@@ -316,7 +402,6 @@ impl Walk<'_> {
     fn run(&mut self) -> Result<BoundaryStop, BoundaryError> {
         let (lo, hi) = self.parameter.range;
         let (u_lo, u_hi) = self.options.branch.speed_range;
-        let n = self.y.len();
         loop {
             if self.points.len() >= self.options.max_points {
                 return Ok(BoundaryStop::MaxPoints {
@@ -358,7 +443,16 @@ impl Walk<'_> {
             }
             let (airfoil, rfa) = self.model.at(p)?;
             let ss = system_at(&airfoil, &rfa, orbit.velocity)?;
-            if grazing::margins(&ss, &orbit).iter().any(|m| m.value < 0.0) {
+            // The contact a grazing curve holds is on its edge (to the corrector's
+            // tolerance, of either sign): any other margin below 0 changes the signature.
+            let held = self.layout.graze.map(|g| grazing::Contact::Appearing {
+                segment: g.segment,
+                into: g.into,
+            });
+            let crossed = grazing::margins(&ss, &orbit)
+                .iter()
+                .any(|m| m.value < 0.0 && !(Some(m.contact) == held && m.value > -HELD));
+            if crossed {
                 let (last, p_last) = self.layout.orbit(&self.y);
                 return Ok(BoundaryStop::SignatureChange {
                     parameter: p_last,
@@ -369,7 +463,7 @@ impl Walk<'_> {
             let Some(t_new) = tangent(&jacobian, &self.t) else {
                 return Ok(BoundaryStop::Singular);
             };
-            let (ip, iu) = (n - 1, n - 2);
+            let (ip, iu) = (self.layout.m() + 1, self.layout.m());
             let turned = |i: usize| t_new[i] * self.t[i] < 0.0;
             // Two folds meet where a fold curve reverses in both p and U.
             let cusp = self.layout.condition == BifurcationKind::Fold && turned(ip) && turned(iu);

@@ -24,11 +24,21 @@ const START: Start = Start::Run {
     a0_ratio: 1.0,
 };
 
-fn doubling_curve(range: (f64, f64), points: usize) -> BoundaryCurve {
+/// The curve of `kind` over `structure.pitch_stiffness` of `spec` from `start`: the
+/// one-parameter branch over `speed_range` (at most `branch_points`), `points` per
+/// direction within `range`.
+pub(super) fn stiffness_curve(
+    spec: &ModelSpec,
+    start: Start,
+    kind: BifurcationKind,
+    (range, speed_range): ((f64, f64), (f64, f64)),
+    branch_points: usize,
+    points: usize,
+) -> BoundaryCurve {
     let options = BoundaryOptions {
         branch: ContinuationOptions {
-            speed_range: (140.0, 175.0),
-            max_points: 100,
+            speed_range,
+            max_points: branch_points,
             ..ContinuationOptions::default()
         },
         max_points: points,
@@ -38,14 +48,69 @@ fn doubling_curve(range: (f64, f64), points: usize) -> BoundaryCurve {
         path: "structure.pitch_stiffness".into(),
         range,
     };
-    boundary(
+    boundary(spec, start, kind, &parameter, &options).unwrap()
+}
+
+/// The one-parameter reference at a curve point `p`: the orbit of `p`'s signature from the
+/// time domain at `p`'s airspeed + `offset` (α₀/s = 1), continued over `window` around
+/// `p`'s airspeed (at most 100 points), and the speed `found` takes from that branch
+/// nearest `p`'s; or why there is none.
+pub(super) fn branch_speed(
+    airfoil: &crate::Airfoil,
+    rfa: &crate::aero::RationalApproximation,
+    p: &BoundaryPoint,
+    offset: f64,
+    window: (f64, f64),
+    found: impl Fn(&crate::continuation::Branch) -> Vec<f64>,
+) -> Result<f64, String> {
+    let u = p.summary.velocity;
+    let orbit = orbit_from_run(airfoil, rfa, u + offset, 1.0, &ResponseOptions::default())
+        .map_err(|e| format!("run: {e}"))?;
+    if orbit.signature() != p.summary.signature {
+        return Err(format!("run: {}", orbit.signature()));
+    }
+    let options = ContinuationOptions {
+        speed_range: (u + window.0, u + window.1),
+        max_points: 100,
+        ..ContinuationOptions::default()
+    };
+    let branch = follow(airfoil, rfa, &orbit, &options).map_err(|e| e.to_string())?;
+    found(&branch)
+        .into_iter()
+        .min_by(|a, b| (a - u).abs().total_cmp(&(b - u).abs()))
+        .ok_or_else(|| "none on the branch".into())
+}
+
+/// The comparison of a curve point's airspeed `u` with the branch's `reference` speed
+/// (the bifurcation `name`), for the point's line; the worst relative difference and the
+/// count compared kept.
+pub(super) fn compare(
+    reference: Result<f64, String>,
+    u: f64,
+    name: &str,
+    worst: &mut f64,
+    compared: &mut usize,
+) -> String {
+    match reference {
+        Ok(v) => {
+            let relative = (v - u).abs() / u;
+            *worst = worst.max(relative);
+            *compared += 1;
+            format!(", branch {name} {v:.9} ({relative:.1e})")
+        }
+        Err(e) => format!(", {e}"),
+    }
+}
+
+fn doubling_curve(range: (f64, f64), points: usize) -> BoundaryCurve {
+    stiffness_curve(
         &model(),
         START,
         BifurcationKind::PeriodDoubling,
-        &parameter,
-        &options,
+        (range, (140.0, 175.0)),
+        100,
+        points,
     )
-    .unwrap()
 }
 
 /// The period-doubling curve over `structure.pitch_stiffness` from K_α = 1200, against the
@@ -85,29 +150,11 @@ fn the_doubling_curve_over_pitch_stiffness_equals_the_branch_doublings() {
             p.summary.signature,
             p.test_function
         );
-        let below = orbit_from_run(&airfoil, &rfa, u - 2.0, 1.0, &ResponseOptions::default());
-        match below {
-            Ok(orbit) if orbit.signature() == p.summary.signature => {
-                let options = ContinuationOptions {
-                    speed_range: (u - 4.0, u + 4.0),
-                    max_points: 100,
-                    ..ContinuationOptions::default()
-                };
-                let branch = follow(&airfoil, &rfa, &orbit, &options).unwrap();
-                let pd = branch
-                    .period_doublings
-                    .iter()
-                    .map(|o| o.velocity)
-                    .min_by(|a, b| (a - u).abs().total_cmp(&(b - u).abs()))
-                    .expect("a doubling");
-                let relative = (pd - u).abs() / u;
-                worst.0 = worst.0.max(relative);
-                compared += 1;
-                line += &format!(", branch doubling {pd:.9} ({relative:.1e})");
-            }
-            Ok(orbit) => line += &format!(", run: {}", orbit.signature()),
-            Err(e) => line += &format!(", run: {e}"),
-        }
+        let doublings = |b: &crate::continuation::Branch| {
+            b.period_doublings.iter().map(|o| o.velocity).collect()
+        };
+        let reference = branch_speed(&airfoil, &rfa, p, -2.0, (-4.0, 4.0), doublings);
+        line += &compare(reference, u, "doubling", &mut worst.0, &mut compared);
         eprintln!("{line}");
     }
     eprintln!(

@@ -33,10 +33,13 @@ pub(crate) struct Layout {
     pub(crate) p_scale: f64,
     /// The defining condition appended to the shooting equations.
     pub(crate) condition: super::BifurcationKind,
+    /// The contact a grazing curve holds (its extremum's time is the extra unknown at the
+    /// end of `y`); `None` for the other kinds.
+    pub(crate) graze: Option<super::graze::Graze>,
 }
 
 impl Layout {
-    /// The number of shooting unknowns `m` (`y` has `m + 2`).
+    /// The number of shooting unknowns `m` (`y` has `m + 2`, a grazing curve's `m + 3`).
     pub(crate) fn m(&self) -> usize {
         self.template.unknowns().len()
     }

@@ -20,7 +20,15 @@
 //! square, `n` the state size), `b` and `c` the left and right null vectors of `M + I` at
 //! the last point, from the branch's period doubling located by regula falsi on `|μ| − 1`.
 //!
-//! Along either curve the other condition is watched: where its test function changes sign
+//! **Grazing** (`graze.rs`): an interior extremum of α on segment `k` lies on the edge of
+//! the region beyond it, the contact where the one-parameter branch's signature changes
+//! (located there on the family smooth through it, `continuation/grazing.rs`, and so here).
+//! The extra unknown is the extremum's time `t_g` in the segment; the conditions are
+//! `α̇(t_g) = 0` and `α(t_g) = α_edge` on the segment's exact flow: `m + 2` equations in
+//! `m + 3` unknowns. The curve's own contact is exempt from the signature check below; no
+//! codimension-2 point is watched along it.
+//!
+//! Along a fold or period-doubling curve the other condition is watched: where its test function changes sign
 //! between two points, a codimension-2 `fold_flip` point (a fold with a multiplier −1) is
 //! reported, the curve going on.
 //!
@@ -41,11 +49,14 @@ mod corrector;
 mod curve;
 mod doubling;
 mod fold;
+mod graze;
 mod model;
 mod system;
 
 #[cfg(test)]
 mod doubling_tests;
+#[cfg(test)]
+mod graze_tests;
 #[cfg(test)]
 mod tests;
 
@@ -101,7 +112,7 @@ impl BifurcationKind {
     pub fn built(self) -> bool {
         matches!(
             self,
-            BifurcationKind::Fold | BifurcationKind::PeriodDoubling
+            BifurcationKind::Fold | BifurcationKind::PeriodDoubling | BifurcationKind::Grazing
         )
     }
 }
@@ -174,7 +185,8 @@ pub struct BoundaryPoint {
     #[serde(flatten)]
     pub summary: OrbitSummary,
     /// The defining condition's test function at the point (fold: `g` of the bordered
-    /// airspeed-free Jacobian; period doubling: `g` of the bordered `M + I`).
+    /// airspeed-free Jacobian; period doubling: `g` of the bordered `M + I`; grazing: the
+    /// extremum's distance to its edge over s).
     pub test_function: f64,
     /// The orbit, for checks and for continuing from it.
     #[serde(skip)]
@@ -296,7 +308,7 @@ pub enum BoundaryError {
     },
     /// The kind's boundary is not built.
     #[error(
-        "--bifurcation {0}: the {0} boundary is not built yet (only fold and period_doubling)"
+        "--bifurcation {0}: the {0} boundary is not built yet (only fold, period_doubling and grazing)"
     )]
     NotBuilt(&'static str),
     /// The parameter's range is wrong or does not hold its starting value.

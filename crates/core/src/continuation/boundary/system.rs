@@ -1,12 +1,14 @@
 //! The defining system of a boundary's kind: the shooting equations and the test function
 //! of the matrix that is singular on the curve (fold: the airspeed-free shooting Jacobian,
-//! `fold.rs`; period doubling: the monodromy plus the identity, `doubling.rs`).
+//! `fold.rs`; period doubling: the monodromy plus the identity, `doubling.rs`), or the
+//! grazing conditions (`graze.rs`).
 
 use nalgebra::{DMatrix, DVector};
 
 use super::super::ContinuationError;
 use super::doubling::{doubling_system, shifted};
 use super::fold::{fold_system, shooting, test_function, Border, FoldSystem, Layout};
+use super::graze::grazing_system;
 use super::model::ParameterModel;
 use super::BifurcationKind;
 
@@ -21,6 +23,7 @@ pub(crate) fn defining_system(
 ) -> Result<Option<FoldSystem>, ContinuationError> {
     match kind {
         BifurcationKind::PeriodDoubling => doubling_system(model, layout, border, y),
+        BifurcationKind::Grazing => grazing_system(model, layout, border, y),
         _ => fold_system(model, layout, border, y),
     }
 }
