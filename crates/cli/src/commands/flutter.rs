@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use freeplay_core::flutter::{
     default_vg_grid, flutter_analysis, AeroTable, FlutterMethod, FlutterOptions, FlutterPoint,
-    FlutterSweep, FlutterSystem, Order, PkDamping,
+    FlutterSweep, FlutterSystem, Order, PkDamping, QEvaluation,
 };
 use freeplay_core::{Airfoil, ModelError, ModelSpec};
 
@@ -48,6 +48,28 @@ pub enum DampingArg {
     Viscous,
 }
 
+/// How the aerodynamic matrices Q(k) are evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum QEvaluationArg {
+    /// The aerodynamic method (the DLM) at every k the analysis asks for.
+    #[default]
+    Direct,
+    /// Chebyshev interpolation in ln k on 40 nodes of k in [0.01, 2], tabulated once per
+    /// Mach number (direct outside that range): measured against direct, the flutter
+    /// speed agrees to 1e-7 relative or better (docs/validation.md).
+    Interpolated,
+}
+
+impl QEvaluationArg {
+    /// The aerodynamic table this evaluation asks for.
+    pub fn table(self) -> AeroTable {
+        AeroTable::with_evaluation(match self {
+            QEvaluationArg::Direct => QEvaluation::Direct,
+            QEvaluationArg::Interpolated => QEvaluation::Interpolated,
+        })
+    }
+}
+
 /// Arguments of `freeplay flutter`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -71,6 +93,9 @@ pub struct Args {
     /// p-k: structural damping model.
     #[arg(long, value_enum, default_value = "hysteretic")]
     pub damping: DampingArg,
+    /// How Q(k) is evaluated: directly at every k, or interpolated from a table.
+    #[arg(long, value_enum, default_value = "direct")]
+    pub q_evaluation: QEvaluationArg,
     /// Print one JSON object on stdout instead of tables. Mode numbers are 1-based.
     #[arg(long)]
     pub json: bool,
@@ -176,7 +201,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let airfoil = airfoil(&args.model, &spec)?;
     let system = FlutterSystem::new(&airfoil, args.order.into());
-    let analysis = flutter_analysis(&system, &AeroTable::new(), &options)
+    let analysis = flutter_analysis(&system, &args.q_evaluation.table(), &options)
         .map_err(|e| model_error(&args.model, e))?;
     if args.json {
         let modes_used = airfoil.modes_used_at(args.order.into());

@@ -4,9 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use freeplay_core::flutter::{lco_study, AeroTable, LcoOptions, VgOptions};
+use freeplay_core::flutter::{lco_study, LcoOptions, VgOptions};
 
-use super::flutter::{airfoil, flutter_text, model_error, OrderArg};
+use super::flutter::{airfoil, flutter_text, model_error, OrderArg, QEvaluationArg};
 use crate::input::{parse_list, read_model, InputError};
 
 /// Arguments of `freeplay lco`.
@@ -25,6 +25,9 @@ pub struct Args {
     /// Do not refine the minimum LCO speed between the grid amplitudes.
     #[arg(long)]
     pub no_refine: bool,
+    /// How Q(k) is evaluated: directly at every k, or interpolated from a table.
+    #[arg(long, value_enum, default_value = "direct")]
+    pub q_evaluation: QEvaluationArg,
     /// Print one JSON object on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -41,6 +44,23 @@ pub fn study(
     amplitude_ratios: &str,
     order: OrderArg,
     refine_minimum: bool,
+) -> Result<Study> {
+    study_with(
+        model,
+        amplitude_ratios,
+        order,
+        refine_minimum,
+        QEvaluationArg::Direct,
+    )
+}
+
+/// [`study`] with Q(k) evaluated as `evaluation` says.
+pub fn study_with(
+    model: &Path,
+    amplitude_ratios: &str,
+    order: OrderArg,
+    refine_minimum: bool,
+    evaluation: QEvaluationArg,
 ) -> Result<Study> {
     let spec = read_model(model)?;
     spec.require_one_nonlinearity("freeplay lco")?;
@@ -64,7 +84,9 @@ pub fn study(
         order: order.into(),
         refine_minimum,
     };
-    lco_study(&airfoil, &AeroTable::new(), &ratios, &options).map_err(|e| model_error(model, e))
+    let table = evaluation.table();
+    table.prepare(&airfoil).map_err(|e| model_error(model, e))?;
+    lco_study(&airfoil, &table, &ratios, &options).map_err(|e| model_error(model, e))
 }
 
 /// For each amplitude, the linear flutter point of the model with the pitch spring
@@ -72,11 +94,12 @@ pub fn study(
 /// With an offset gap or a preload, the dual-input describing function: the LCO's mean
 /// pitch α_b from the static balance at its speed, and the gain N₁(α_b, A).
 pub fn run(args: &Args) -> Result<()> {
-    let study = study(
+    let study = study_with(
         &args.model,
         &args.amplitude_ratios,
         args.order,
         !args.no_refine,
+        args.q_evaluation,
     )?;
     if args.json {
         let spec = read_model(&args.model)?;

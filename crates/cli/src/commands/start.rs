@@ -2,9 +2,10 @@
 //! `--from-df A_OVER_S`) and their `A:B` / `A,B` number pairs.
 
 use anyhow::Result;
-use freeplay_core::continuation::{df_lco, ContinuationError, Start};
+use freeplay_core::continuation::{df_lco_with, ContinuationError, Start};
 use freeplay_core::{Airfoil, ModelSpec};
 
+use super::flutter::QEvaluationArg;
 use crate::input::{read_model, InputError};
 
 /// The start options of `continue` and `boundary`.
@@ -24,6 +25,10 @@ pub struct StartArgs {
     /// stable or unstable: its first harmonic corrected by Newton's method, e.g. `1.5`.
     #[arg(long, allow_negative_numbers = true)]
     pub from_df: Option<f64>,
+    /// `--from-df`: how the describing function's Q(k) is evaluated: directly at every k,
+    /// or interpolated from a table.
+    #[arg(long, value_enum, default_value = "direct")]
+    pub q_evaluation: QEvaluationArg,
 }
 
 /// Two finite numbers separated by `sep`; the error names the option `name`.
@@ -62,14 +67,16 @@ pub(crate) fn start(args: &StartArgs, airfoil: &Airfoil) -> Result<Start> {
                 ))
                 .into());
             }
-            Start::Df(df_lco(airfoil, a).map_err(|e| match e {
-                // A start that could not be built is the user's choice of start (exit 2),
-                // naming the option; numerical failures are not.
-                ContinuationError::NoOrbit(why) => {
-                    anyhow::Error::new(InputError(format!("--from-df: {why}")))
-                }
-                other => other.into(),
-            })?)
+            Start::Df(
+                df_lco_with(airfoil, a, &args.q_evaluation.table()).map_err(|e| match e {
+                    // A start that could not be built is the user's choice of start (exit 2),
+                    // naming the option; numerical failures are not.
+                    ContinuationError::NoOrbit(why) => {
+                        anyhow::Error::new(InputError(format!("--from-df: {why}")))
+                    }
+                    other => other.into(),
+                })?,
+            )
         }
         (None, None) => unreachable!("clap requires --from-run or --from-df"),
     })

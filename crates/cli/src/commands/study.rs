@@ -5,9 +5,9 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use freeplay_core::flutter::{linear_values, AeroTable, ParameterStudy, StudyParameter, VgOptions};
+use freeplay_core::flutter::{linear_values, ParameterStudy, StudyParameter, VgOptions};
 
-use super::flutter::{model_error, parse_range, OrderArg};
+use super::flutter::{model_error, parse_range, OrderArg, QEvaluationArg};
 use crate::input::{read_model, InputError};
 
 /// Arguments of `freeplay study`.
@@ -37,6 +37,10 @@ pub struct StudyInput {
     /// Reduced (fictitious-mass basis) or full-order structural model.
     #[arg(long, value_enum, default_value = "reduced")]
     pub order: OrderArg,
+    /// How Q(k) is evaluated: directly at every k, or interpolated from a table (one for
+    /// every value: the parameters do not change the aerodynamic geometry).
+    #[arg(long, value_enum, default_value = "direct")]
+    pub q_evaluation: QEvaluationArg,
 }
 
 /// The study of `input` (every value validated first, a bad one an input error naming
@@ -69,7 +73,15 @@ pub fn study(input: &StudyInput) -> Result<ParameterStudy> {
         freeplay_core::flutter::with_parameter(&spec, parameter, v)
             .map_err(|e| InputError(format!("{option} value {v}: {e}")))?;
     }
-    let table = AeroTable::new();
+    let table = args.q_evaluation.table();
+    if args.q_evaluation == QEvaluationArg::Interpolated {
+        // Tabulated once before the values run in parallel on the table.
+        let airfoil =
+            freeplay_core::Airfoil::new(&spec).map_err(|e| model_error(&args.model, e))?;
+        table
+            .prepare(&airfoil)
+            .map_err(|e| model_error(&args.model, e))?;
+    }
     let study = ParameterStudy::new(
         &spec,
         parameter,

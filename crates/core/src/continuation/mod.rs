@@ -91,7 +91,7 @@ pub use family::{
 };
 pub use options::ContinuationOptions;
 pub use orbit::{correct, monodromy, multipliers, summarize, Orbit, OrbitSummary, Segment};
-pub use start::{df_lco, orbit_from_df, orbit_from_run, DfLco};
+pub use start::{df_lco, df_lco_with, orbit_from_df, orbit_from_run, DfLco};
 
 use thiserror::Error;
 

@@ -219,19 +219,29 @@ pub struct DfLco {
 /// The describing-function LCO of `airfoil` at `amplitude_ratio` (> 1), its speed,
 /// frequency and DF stability (reduced order, default V-g options, as `freeplay lco`).
 pub fn df_lco(airfoil: &Airfoil, amplitude_ratio: f64) -> Result<DfLco, ContinuationError> {
+    df_lco_with(airfoil, amplitude_ratio, &AeroTable::new())
+}
+
+/// [`df_lco`] with the aerodynamic table `table` (e.g. one interpolating `Q(k)`,
+/// [`AeroTable::with_evaluation`]).
+pub fn df_lco_with(
+    airfoil: &Airfoil,
+    amplitude_ratio: f64,
+    table: &AeroTable,
+) -> Result<DfLco, ContinuationError> {
     if !(amplitude_ratio.is_finite() && amplitude_ratio > 1.0) {
         return Err(ContinuationError::Option {
             field: "from_df",
             problem: format!("A/s must be a finite number > 1, got {amplitude_ratio}"),
         });
     }
-    let table = AeroTable::new();
+    table.prepare(airfoil)?;
     let options = LcoOptions {
         refine_minimum: false,
         ..LcoOptions::default()
     };
     let at = |a: f64| -> Result<Option<FlutterPoint>, ContinuationError> {
-        Ok(lco_at(airfoil, &table, a, &options)?.flutter)
+        Ok(lco_at(airfoil, table, a, &options)?.flutter)
     };
     let delta = 1e-3 * (amplitude_ratio - 1.0).min(1.0);
     let side = |a: f64| at(a).map(|f| f.map_or(f64::INFINITY, |f| f.speed));

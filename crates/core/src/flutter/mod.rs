@@ -22,6 +22,7 @@ pub mod bias;
 pub mod describing;
 pub mod divergence;
 pub mod eigen;
+pub mod interpolation;
 pub mod matched;
 pub mod pk;
 pub mod point;
@@ -38,6 +39,7 @@ pub use describing::{
     describing_function_lco, lco_at, lco_study, LcoOptions, LcoPoint, LcoResult, LcoStudy,
 };
 pub use divergence::{divergence, divergence_at_mach, Divergence};
+pub use interpolation::{InterpolationGrid, QEvaluation, QInterpolant};
 pub use matched::{at_model_mach, solve_matched, CriticalSpeed, Matched, MATCHED_MACH_MAX};
 pub use pk::{pk, pk_at_mach, PkBranch, PkDamping, PkOptions, PkPoint, PkResult};
 pub use point::FlutterPoint;
@@ -51,3 +53,6 @@ pub use vg::{
 
 #[cfg(test)]
 pub(crate) mod tests;
+
+#[cfg(test)]
+mod interpolation_tests;

@@ -8,12 +8,13 @@
 //! describing-function LCO) and `g` the hysteretic (V-g) structural damping.
 
 use std::collections::HashMap;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rayon::prelude::*;
 
+use super::interpolation::{InterpolationGrid, QEvaluation, QInterpolant};
 use crate::error::ModelError;
 use crate::Airfoil;
 
@@ -36,15 +37,24 @@ pub enum Order {
 /// `Q` in the full DOFs depends on the geometry only, not on the stiffness or the mass, so
 /// one table serves pitch-stiffness and thickness studies. Using a table with an airfoil
 /// of another geometry is an error.
+///
+/// With [`QEvaluation::Interpolated`] ([`AeroTable::interpolated`]) every `k` inside the
+/// [`InterpolationGrid`] is served from the Chebyshev interpolant in `ln k` of that Mach
+/// number ([`QInterpolant`]), tabulated once per Mach from the grid's nodes (evaluated
+/// directly, in parallel); `k` outside the grid and `k = 0` are evaluated directly.
+/// The default, [`QEvaluation::Direct`], evaluates every `k` asked for.
 #[derive(Debug, Default)]
 pub struct AeroTable {
     inner: Mutex<TableInner>,
+    evaluation: QEvaluation,
+    grid: InterpolationGrid,
 }
 
 #[derive(Debug, Default)]
 struct TableInner {
     geometry: Option<String>,
     matrices: HashMap<(u64, u64), DMatrix<Complex64>>,
+    interpolants: HashMap<u64, Arc<QInterpolant>>,
     evaluations: usize,
 }
 
@@ -64,32 +74,117 @@ fn geometry_key(airfoil: &Airfoil) -> String {
 }
 
 impl AeroTable {
-    /// An empty table.
+    /// An empty table evaluating `Q(k)` directly.
     pub fn new() -> AeroTable {
         AeroTable::default()
     }
 
-    /// `Q(k)` in the full-order DOFs at Mach `mach`, computed once per `(M, k)`.
+    /// An empty table evaluating `Q(k)` as `evaluation` says, on the default
+    /// [`InterpolationGrid`] when interpolated.
+    pub fn with_evaluation(evaluation: QEvaluation) -> AeroTable {
+        AeroTable {
+            evaluation,
+            ..AeroTable::default()
+        }
+    }
+
+    /// An empty table interpolating `Q(k)` on `grid` (checked by
+    /// [`InterpolationGrid::validate`]).
+    pub fn interpolated(grid: InterpolationGrid) -> Result<AeroTable, ModelError> {
+        grid.validate()?;
+        Ok(AeroTable {
+            evaluation: QEvaluation::Interpolated,
+            grid,
+            ..AeroTable::default()
+        })
+    }
+
+    /// How the table evaluates `Q(k)`.
+    pub fn evaluation(&self) -> QEvaluation {
+        self.evaluation
+    }
+
+    /// The interpolation grid (used when [`AeroTable::evaluation`] is interpolated).
+    pub fn grid(&self) -> &InterpolationGrid {
+        &self.grid
+    }
+
+    /// Tabulate the interpolant at the model's Mach number now when the table interpolates
+    /// and the Mach number is fixed (its nodes in parallel); nothing otherwise. Call it
+    /// before analyses that run in parallel on one table, so they do not each start the
+    /// same tabulation.
+    pub fn prepare(&self, airfoil: &Airfoil) -> Result<(), ModelError> {
+        match (self.evaluation, &airfoil.spec.aero.mach) {
+            (QEvaluation::Interpolated, crate::model::MachSpec::Fixed(m)) => {
+                self.interpolant(airfoil, *m).map(|_| ())
+            }
+            _ => Ok(()),
+        }
+    }
+
+    fn check_geometry(inner: &mut TableInner, geometry: String) -> Result<(), ModelError> {
+        match &inner.geometry {
+            Some(g) if *g != geometry => Err(ModelError::invalid(
+                "aero",
+                "an aerodynamic table was reused for a different geometry",
+            )),
+            Some(_) => Ok(()),
+            None => {
+                inner.geometry = Some(geometry);
+                Ok(())
+            }
+        }
+    }
+
+    /// The interpolant of Mach `mach`, tabulated on first use. No lock is held while the
+    /// nodes are evaluated (they are evaluated in parallel, and a rayon thread waiting
+    /// there may run another analysis on this table): two analyses starting at once may
+    /// both evaluate the nodes, and get the same bits.
+    fn interpolant(&self, airfoil: &Airfoil, mach: f64) -> Result<Arc<QInterpolant>, ModelError> {
+        {
+            let mut inner = self.inner.lock().expect("aero table lock");
+            Self::check_geometry(&mut inner, geometry_key(airfoil))?;
+            if let Some(t) = inner.interpolants.get(&mach.to_bits()) {
+                return Ok(t.clone());
+            }
+        }
+        let grid = self.grid.at_mach(mach);
+        let ks = grid.reduced_frequencies();
+        self.prefetch_direct(airfoil, mach, &ks)?;
+        let mut inner = self.inner.lock().expect("aero table lock");
+        let matrices = ks
+            .iter()
+            .map(|k| inner.matrices[&(mach.to_bits(), k.to_bits())].clone())
+            .collect();
+        let table = Arc::new(QInterpolant::new(grid, matrices));
+        Ok(inner
+            .interpolants
+            .entry(mach.to_bits())
+            .or_insert(table)
+            .clone())
+    }
+
+    /// Whether `k` is served by the interpolant.
+    fn interpolates(&self, k: f64) -> bool {
+        self.evaluation == QEvaluation::Interpolated && self.grid.contains(k)
+    }
+
+    /// `Q(k)` in the full-order DOFs at Mach `mach`: computed once per `(M, k)`, or (an
+    /// interpolating table, `k` inside its grid) from the Mach number's interpolant.
     pub fn full_matrix(
         &self,
         airfoil: &Airfoil,
         mach: f64,
         k: f64,
     ) -> Result<DMatrix<Complex64>, ModelError> {
+        if self.interpolates(k) {
+            return Ok(self.interpolant(airfoil, mach)?.evaluate(k));
+        }
         let key = (mach.to_bits(), k.to_bits());
         let geometry = geometry_key(airfoil);
         {
             let mut inner = self.inner.lock().expect("aero table lock");
-            match &inner.geometry {
-                Some(g) if *g != geometry => {
-                    return Err(ModelError::invalid(
-                        "aero",
-                        "an aerodynamic table was reused for a different geometry",
-                    ))
-                }
-                Some(_) => {}
-                None => inner.geometry = Some(geometry),
-            }
+            Self::check_geometry(&mut inner, geometry)?;
             if let Some(q) = inner.matrices.get(&key) {
                 return Ok(q.clone());
             }
@@ -105,8 +200,26 @@ impl AeroTable {
     /// Evaluate (in parallel over `ks`, rayon) every `Q(k)` at Mach `mach` the table does
     /// not hold yet. Each matrix is a pure function of `(M, k)`, so what the table then
     /// returns has the same bits as evaluating on demand, whatever the thread count; the
-    /// evaluation count is that of the distinct new `(M, k)`.
+    /// evaluation count is that of the distinct new `(M, k)`. An interpolating table
+    /// tabulates its interpolant of `mach` when a `k` falls in its grid, and evaluates
+    /// only the other `k`.
     pub fn prefetch(&self, airfoil: &Airfoil, mach: f64, ks: &[f64]) -> Result<(), ModelError> {
+        if self.evaluation == QEvaluation::Direct {
+            return self.prefetch_direct(airfoil, mach, ks);
+        }
+        if ks.iter().any(|&k| self.interpolates(k)) {
+            self.interpolant(airfoil, mach)?;
+        }
+        let outside: Vec<f64> = ks
+            .iter()
+            .copied()
+            .filter(|&k| !self.interpolates(k))
+            .collect();
+        self.prefetch_direct(airfoil, mach, &outside)
+    }
+
+    /// [`AeroTable::prefetch`] evaluating every `k` directly.
+    fn prefetch_direct(&self, airfoil: &Airfoil, mach: f64, ks: &[f64]) -> Result<(), ModelError> {
         let geometry = geometry_key(airfoil);
         let missing: Vec<f64> = {
             let inner = self.inner.lock().expect("aero table lock");
