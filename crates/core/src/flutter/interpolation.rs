@@ -242,8 +242,8 @@ mod tests {
 
     /// A scalar "Q" with Theodorsen's small-k character: `k ln k` and `k²` terms and a
     /// pole off the real axis, `f(k) = k ln k + 0.3k² + 1/(1 + k²)`: interpolated in ln k on
-    /// 40 nodes of [0.01, 2] it is exact to 1e-9 relative at 500 points between the nodes
-    /// (measured 2.3e-12), and the nodes themselves are returned exactly.
+    /// 40 nodes of [0.01, 2] it is exact to 1e-11 relative at 500 points between the nodes
+    /// (measured 1.7e-12), and the nodes themselves are returned exactly.
     #[test]
     fn chebyshev_in_ln_k_reproduces_a_theodorsen_like_function() {
         let f = |k: f64| Complex64::new(k * k.ln() + 0.3 * k * k, 1.0 / (1.0 + k * k));
@@ -265,7 +265,8 @@ mod tests {
             let err = (table.evaluate(k)[(0, 0)] - f(k)).norm() / f(k).norm();
             worst = worst.max(err);
         }
-        assert!(worst < 1e-9, "worst relative error {worst:e}");
+        eprintln!("worst relative error {worst:.2e}");
+        assert!(worst < 1e-11, "worst relative error {worst:e}");
     }
 
     #[test]
