@@ -248,3 +248,22 @@ fn lco_with_a_preload_or_an_offset_reports_the_bias() {
         assert!(String::from_utf8_lossy(&out.stdout).contains("α_b/s"));
     }
 }
+
+/// `--q-evaluation interpolated` end to end: the V-g flutter point of rigid K_α = 2400
+/// equals the direct one (measured 2.2e-12 relative in speed, 3.7e-12 in frequency;
+/// 4e-11), and a bad value exits 2 naming the option.
+#[test]
+fn q_evaluation_interpolated_matches_direct() {
+    let model = "sweeps/models/rigid-ka2400.json";
+    let direct = run_json(&["flutter", model, "--json"]);
+    let interpolated = run_json(&["flutter", model, "--q-evaluation", "interpolated", "--json"]);
+    for key in ["speed", "frequency_hz"] {
+        let a = direct["flutter"][key].as_f64().unwrap();
+        let b = interpolated["flutter"][key].as_f64().unwrap();
+        assert!((a - b).abs() < 4e-11 * a, "{key}: {a} vs {b}");
+    }
+    assert_exit_2(
+        &["flutter", model, "--q-evaluation", "cubic"],
+        "--q-evaluation",
+    );
+}
