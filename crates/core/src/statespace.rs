@@ -427,7 +427,9 @@ impl StateSpace {
     /// plus the full-order linear model's first mode, each projected on the basis by
     /// mass-weighted least squares, the mode scaled so that the modal model's pitch is
     /// exactly `α₀`; velocities and lag states 0. `alpha0` in rad. With an offset gap the
-    /// rigid rotation is to its upper edge `α_c + s` (`α₀` stays the absolute pitch).
+    /// rigid rotation is to its upper edge `α_c + s` (`α₀` stays the absolute pitch). With
+    /// the switched spring on a flexible strip's hinge the rigid rotation is the flap's
+    /// about the hinge ([`crate::structure::StructuralModel::flap_rotation`]).
     pub fn initial_state(
         &self,
         airfoil: &Airfoil,
@@ -437,6 +439,10 @@ impl StateSpace {
         let nd = s.dofs();
         let mut rotation = DVector::zeros(nd);
         match &s.mesh {
+            // A strip's hinge switches: the rigid rotation is the flap's, about the hinge.
+            Some(_) if s.flap.is_some_and(|f| f.dof == s.switched.dof) => {
+                rotation = s.flap_rotation().expect("a strip's flap");
+            }
             Some(mesh) => {
                 for i in 0..=mesh.elements {
                     rotation[2 * i] = mesh.node_position(i) - s.elastic_axis_x;
@@ -497,11 +503,14 @@ impl StateSpace {
                 }
                 (NonlinearDof::Pitch, None, _) => u[s.pitch_dof] += value,
                 (NonlinearDof::Plunge, None, _) => u[s.plunge_dof] += value,
+                (NonlinearDof::Flap, Some(_), Some(_)) => {
+                    u += s.flap_rotation().expect("a strip's flap") * value;
+                }
                 (NonlinearDof::Flap, _, Some(flap)) => u[flap.dof] += value,
                 (NonlinearDof::Flap, _, None) => {
                     return Err(ModelError::invalid(
                         "--initial",
-                        "flap: the structure has no flap (kind \"typical_section_flap\" has)",
+                        "flap: the structure has no flap (kind \"typical_section_flap\" and a strip with structure.flap have)",
                     ))
                 }
             }

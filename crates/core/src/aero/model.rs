@@ -56,6 +56,12 @@ impl AeroModel {
                     elastic_axis_x: structure.elastic_axis_x,
                 });
             }
+            if structure.kind == StructureKind::Flexible {
+                return Err(ModelError::invalid(
+                    "aero.method",
+                    "\"theodorsen\" is rigid-section strip theory: use structure.kind \"rigid\" (the rigid strip with a flap) or aero.method \"dlm\"",
+                ));
+            }
             return Ok(AeroModel::TheodorsenFlap {
                 semichord: b,
                 a_h: structure.elastic_axis_x / b - 1.0,

@@ -24,8 +24,10 @@ pub mod nonlinearity;
 mod nonlinearity_serde;
 mod spec;
 pub mod strict;
+mod strip_flap;
 mod validate;
 
 pub use flap::{FlapDampingRatios, FlapSectionProperties, TypicalSectionFlapSpec};
 pub use nonlinearity::{NonlinearDof, NonlinearitySpec};
 pub use spec::*;
+pub use strip_flap::StripFlapSpec;

@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::spec::{FreeplaySpec, ModelSpec, StructureSpec};
+use super::spec::{FreeplaySpec, ModelSpec};
 use crate::error::ModelError;
 
 /// The DOF a nonlinearity acts on (serialized in lower case).
@@ -145,10 +145,10 @@ impl ModelSpec {
             match entry.dof {
                 NonlinearDof::Pitch => {}
                 NonlinearDof::Flap => {
-                    if !matches!(self.structure, StructureSpec::TypicalSectionFlap(_)) {
+                    if !self.structure.has_flap() {
                         return Err(ModelError::invalid(
                             &field,
-                            "\"flap\" needs structure.kind \"typical_section_flap\"",
+                            "\"flap\" needs structure.kind \"typical_section_flap\" or a strip's structure.flap",
                         ));
                     }
                 }

@@ -90,6 +90,16 @@ pub enum StructureSpec {
 }
 
 impl StructureSpec {
+    /// Whether the structure has a flap (a flap DOF `β`): the typical section with a flap,
+    /// or a strip with a `"flap"` block.
+    pub fn has_flap(&self) -> bool {
+        match self {
+            StructureSpec::TypicalSectionFlap(_) => true,
+            StructureSpec::Flexible(s) | StructureSpec::Rigid(s) => s.flap.is_some(),
+            StructureSpec::TypicalSection(_) => false,
+        }
+    }
+
     /// The values of `"kind"`.
     const KINDS: [&'static str; 4] = [
         "flexible",
@@ -172,6 +182,10 @@ pub struct StripSpec {
     /// Modal damping ratio `ζ` applied to every mode (seed: 0.005, `g = 2ζ`). Default 0.
     #[serde(default)]
     pub damping_ratio: f64,
+    /// A trailing-edge flap: a hinge line with a hinge spring (the flap rotation `β` a
+    /// DOF, trailing edge down). Absent: no flap.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flap: Option<super::strip_flap::StripFlapSpec>,
 }
 
 /// Non-dimensional typical section (Bisplinghoff/Hodges & Pierce notation).

@@ -77,6 +77,9 @@ impl StripSpec {
                 ));
             }
         }
+        if let Some(flap) = &self.flap {
+            flap.validate(self, if flexible { self.elements } else { None })?;
+        }
         Ok(())
     }
 }

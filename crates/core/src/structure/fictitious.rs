@@ -2,7 +2,10 @@
 //!
 //! 1. Nominal stiffness `K₀`: the pitch spring removed (the freeplay's slack state).
 //! 2. A large fictitious inertia `I_f` on the pitch DOF: solve `K₀φ = ω²(M + M_f)φ`, keep
-//!    the `n` lowest modes `φ_f` (one is the zero-frequency rigid pitch mode).
+//!    the `n` lowest modes `φ_f` (one is the zero-frequency rigid pitch mode). On a
+//!    flexible strip with a hinge `M_f` has a second one on the other spring's DOF
+//!    ([`StructuralModel::fictitious_dofs`]: the hinge's `β`, or pitch when the hinge
+//!    switches), each the same multiple of its DOF's inertia.
 //! 3. Remove `M_f` in those coordinates: `φ_fᵀK₀φ_f ξ = ω² φ_fᵀMφ_f ξ`, `φ_b = φ_f ξ`
 //!    (mass-normalized: `φ_bᵀMφ_b = I`, `φ_bᵀK₀φ_b = diag(ω_b²)`).
 //! 4. The pitch spring re-enters as the generalized force `φ_αᵀ f(α)`, `α = φ_α·ū`, with
@@ -21,7 +24,8 @@ pub struct FictitiousMassBasis {
     pub shapes: DMatrix<f64>,
     /// Basic-case (pitch spring removed) frequencies `ω_b`, rad/s, ascending.
     pub nominal_frequencies: Vec<f64>,
-    /// The fictitious inertia used, kg·m² per metre span.
+    /// The fictitious inertia on the switched spring's DOF, kg·m² per metre span (a flexible
+    /// strip with a hinge has one more, [`StructuralModel::fictitious_dofs`]).
     pub fictitious_inertia: f64,
     /// `φ_α`: the pitch-DOF row of `φ_b` (α = φ_α·ū, rad per unit modal coordinate).
     pub pitch_row: DVector<f64>,
@@ -50,7 +54,9 @@ impl FictitiousMassBasis {
         let spring = &model.switched;
         let fictitious_inertia = fictitious_inertia_ratio * spring.inertia;
         let mut augmented = model.mass.clone();
-        augmented[(spring.dof, spring.dof)] += fictitious_inertia;
+        for (dof, inertia) in model.fictitious_dofs() {
+            augmented[(dof, dof)] += fictitious_inertia_ratio * inertia;
+        }
         let fictitious = generalized_symmetric_eigen(&model.nominal_stiffness, &augmented)?;
         let phi_f = fictitious.shapes.columns(0, n).into_owned();
         let gm = phi_f.transpose() * &model.mass * &phi_f;

@@ -2,10 +2,13 @@
 
 use nalgebra::DMatrix;
 
+use nalgebra::DVector;
+
 use super::beam::BeamMesh;
 use super::eigen::{generalized_symmetric_eigen, Modes};
+use super::hinged_beam::HingedBeam;
 use crate::error::ModelError;
-use crate::model::{ModelSpec, StripSpec, StructureSpec};
+use crate::model::{FlapSectionProperties, ModelSpec, StripFlapSpec, StripSpec, StructureSpec};
 
 /// First free–free bending root `βL` of `cos βL · cosh βL = 1` (the seed's `1.506π`).
 pub const FREE_FREE_BETA_L: f64 = 4.730_040_744_862_704;
@@ -51,8 +54,9 @@ pub struct SwitchedSpring {
     pub inertia: f64,
 }
 
-/// The flap of a [`StructureKind::TypicalSectionFlap`] section: its DOF `β` (rad, trailing
-/// edge down, relative to the wing) and hinge spring.
+/// The flap of a [`StructureKind::TypicalSectionFlap`] section or of a strip with a
+/// `"flap"` block: its DOF `β` (rad, trailing edge down, relative to the wing) and hinge
+/// spring.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlapHinge {
     /// Index of the flap DOF `β`.
@@ -61,8 +65,10 @@ pub struct FlapHinge {
     pub hinge_x: f64,
     /// Hinge spring `K_β`, N·m/rad per metre span (part of the nominal stiffness `K₀`).
     pub stiffness: f64,
-    /// Flap inertia about the hinge `I_β`, kg·m.
+    /// Flap inertia about the hinge `I_β`, kg·m (the rigid flap's, on a flexible strip).
     pub inertia: f64,
+    /// The beam node of the hinge (flexible strip only: the beam is a [`HingedBeam`]).
+    pub node: Option<usize>,
 }
 
 /// The full-order linear structural model (per metre span) of a section with a pitch spring
@@ -104,7 +110,7 @@ pub struct StructuralModel {
     pub pitch_inertia: f64,
     /// The beam mesh (flexible kind only).
     pub mesh: Option<BeamMesh>,
-    /// The flap (kind `typical_section_flap` only).
+    /// The flap (kind `typical_section_flap`, or a strip with a `"flap"` block).
     pub flap: Option<FlapHinge>,
     /// The switching spring (the pitch spring unless the flap's hinge carries the
     /// nonlinearity).
@@ -120,12 +126,16 @@ impl StructuralModel {
     /// typical section (`m = μπρb²`).
     pub fn from_spec(spec: &ModelSpec) -> Result<StructuralModel, ModelError> {
         spec.validate()?;
+        let flap_switches = spec.nonlinear_dof() == crate::model::NonlinearDof::Flap;
         match &spec.structure {
             StructureSpec::Flexible(s) => {
                 Self::probe_dense(s.elements.unwrap_or(0))?;
-                Ok(Self::flexible(s))
+                Ok(Self::flexible(s, flap_switches))
             }
-            StructureSpec::Rigid(s) => Ok(Self::rigid(s)),
+            StructureSpec::Rigid(s) => Ok(match &s.flap {
+                Some(flap) => Self::rigid_with_flap(s, flap, flap_switches),
+                None => Self::rigid(s),
+            }),
             StructureSpec::TypicalSection(t) => {
                 let b = t.semichord;
                 let m = t.mass_ratio * std::f64::consts::PI * spec.aero.air_density * b * b;
@@ -143,11 +153,9 @@ impl StructuralModel {
                     t.damping_ratio,
                 ))
             }
-            StructureSpec::TypicalSectionFlap(t) => Ok(Self::with_flap(
-                t,
-                spec.aero.air_density,
-                spec.nonlinear_dof() == crate::model::NonlinearDof::Flap,
-            )),
+            StructureSpec::TypicalSectionFlap(t) => {
+                Ok(Self::with_flap(t, spec.aero.air_density, flap_switches))
+            }
         }
     }
 
@@ -162,7 +170,32 @@ impl StructuralModel {
     ) -> StructuralModel {
         let b = t.semichord;
         let p = t.properties(air_density);
-        let mass = DMatrix::from_row_slice(3, 3, &p.mass_matrix(b * (t.hinge - t.a_h)));
+        let mut model = Self::three_dof(
+            StructureKind::TypicalSectionFlap,
+            [2.0 * b, b * (1.0 + t.a_h), b * (1.0 + t.hinge)],
+            &p,
+            b * (t.hinge - t.a_h),
+            t.damping_ratio,
+            flap_switches,
+        );
+        model.dof_damping = t.dof_damping(air_density).map(diagonal);
+        model.dof_hysteretic = t.dof_hysteretic(air_density).map(diagonal);
+        model
+    }
+
+    /// The 3-DOF section `[h, α, β]` of the mass and springs `p`: `[chord, x_ea, x_hinge]`
+    /// in m from the leading edge, `arm` the hinge aft of the EA (m), the mass matrix of
+    /// [`FlapSectionProperties::mass_matrix`], the modal `damping_ratio` (no per-DOF
+    /// damping), and `K₀` as [`Self::with_flap`] says.
+    fn three_dof(
+        kind: StructureKind,
+        [chord, elastic_axis_x, hinge_x]: [f64; 3],
+        p: &FlapSectionProperties,
+        arm: f64,
+        damping_ratio: f64,
+        flap_switches: bool,
+    ) -> StructuralModel {
+        let mass = DMatrix::from_row_slice(3, 3, &p.mass_matrix(arm));
         let (k_alpha, k_beta, switched) = if flap_switches {
             let spring = SwitchedSpring {
                 dof: 2,
@@ -184,29 +217,57 @@ impl StructuralModel {
             k_beta,
         ]));
         StructuralModel {
-            kind: StructureKind::TypicalSectionFlap,
-            chord: 2.0 * b,
-            elastic_axis_x: b * (1.0 + t.a_h),
+            kind,
+            chord,
+            elastic_axis_x,
             mass,
             nominal_stiffness,
             pitch_stiffness: p.pitch_stiffness,
             plunge_stiffness: p.plunge_stiffness,
             pitch_dof: 1,
             plunge_dof: 0,
-            damping_ratio: t.damping_ratio,
-            dof_damping: t.dof_damping(air_density).map(diagonal),
-            dof_hysteretic: t.dof_hysteretic(air_density).map(diagonal),
+            damping_ratio,
+            dof_damping: None,
+            dof_hysteretic: None,
             section_mass: p.mass,
             pitch_inertia: p.pitch_inertia,
             mesh: None,
             flap: Some(FlapHinge {
                 dof: 2,
-                hinge_x: b * (1.0 + t.hinge),
+                hinge_x,
                 stiffness: p.flap_stiffness,
                 inertia: p.flap_inertia,
+                node: None,
             }),
             switched,
         }
+    }
+
+    /// The rigid strip with a flap: the 3-DOF section `[h, α, β]` of a uniform plate (the
+    /// flap's `S_β = μL_f²/2`, `I_β = μL_f³/3` about the hinge, [`StripFlapSpec`]), springs
+    /// `K_h`, `K_α` at the EA and the hinge spring `K_β`.
+    fn rigid_with_flap(s: &StripSpec, f: &StripFlapSpec, flap_switches: bool) -> StructuralModel {
+        let [m, static_moment, inertia] = Self::strip_mass_properties(s);
+        let p = FlapSectionProperties {
+            mass: m,
+            plunge_mass: m,
+            pitch_static_moment: static_moment,
+            pitch_inertia: inertia,
+            flap_static_moment: f.static_moment(s),
+            flap_inertia: f.inertia(s),
+            plunge_stiffness: s.plunge_stiffness,
+            pitch_stiffness: s.pitch_stiffness,
+            flap_stiffness: f.hinge_stiffness(s),
+        };
+        let (x_ea, x_h) = (s.elastic_axis * s.chord, f.hinge_x(s));
+        Self::three_dof(
+            StructureKind::Rigid,
+            [s.chord, x_ea, x_h],
+            &p,
+            x_h - x_ea,
+            s.damping_ratio,
+            flap_switches,
+        )
     }
 
     /// Check that the dense matrices of a beam of `elements` elements fit in memory
@@ -281,7 +342,7 @@ impl StructuralModel {
         )
     }
 
-    fn flexible(s: &StripSpec) -> StructuralModel {
+    fn flexible(s: &StripSpec, flap_switches: bool) -> StructuralModel {
         let elements = s.elements.expect("validated");
         let e = s.youngs_modulus.expect("validated");
         let nu = s.poisson_ratio.unwrap_or(0.0);
@@ -291,11 +352,49 @@ impl StructuralModel {
             mass_per_length: s.density * s.thickness,
             bending_stiffness: e / (1.0 - nu * nu) * s.thickness.powi(3) / 12.0,
         };
-        let (mass, mut nominal_stiffness) = mesh.assemble();
         let ea_node = (s.elastic_axis * elements as f64).round() as usize;
         let plunge_dof = 2 * ea_node;
-        nominal_stiffness[(plunge_dof, plunge_dof)] += s.plunge_stiffness;
+        let pitch_dof = plunge_dof + 1;
         let [m, _, inertia] = Self::strip_mass_properties(s);
+        let pitch_spring = SwitchedSpring {
+            dof: pitch_dof,
+            stiffness: s.pitch_stiffness,
+            inertia,
+        };
+        let (mass, mut nominal_stiffness, flap, switched) = match &s.flap {
+            None => {
+                let (mass, stiffness) = mesh.assemble();
+                (mass, stiffness, None, pitch_spring)
+            }
+            Some(f) => {
+                let hinged = HingedBeam {
+                    mesh: mesh.clone(),
+                    hinge_node: f.node(elements).expect("validated"),
+                };
+                let (mass, mut stiffness) = hinged.assemble();
+                let flap = FlapHinge {
+                    dof: hinged.flap_dof(),
+                    hinge_x: hinged.hinge_x(),
+                    stiffness: f.hinge_stiffness(s),
+                    inertia: f.inertia(s),
+                    node: Some(hinged.hinge_node),
+                };
+                // The spring that does not switch stays in K₀.
+                let switched = if flap_switches {
+                    stiffness[(pitch_dof, pitch_dof)] += s.pitch_stiffness;
+                    SwitchedSpring {
+                        dof: flap.dof,
+                        stiffness: flap.stiffness,
+                        inertia: flap.inertia,
+                    }
+                } else {
+                    stiffness[(flap.dof, flap.dof)] += flap.stiffness;
+                    pitch_spring
+                };
+                (mass, stiffness, Some(flap), switched)
+            }
+        };
+        nominal_stiffness[(plunge_dof, plunge_dof)] += s.plunge_stiffness;
         StructuralModel {
             kind: StructureKind::Flexible,
             chord: s.chord,
@@ -304,7 +403,7 @@ impl StructuralModel {
             nominal_stiffness,
             pitch_stiffness: s.pitch_stiffness,
             plunge_stiffness: s.plunge_stiffness,
-            pitch_dof: plunge_dof + 1,
+            pitch_dof,
             plunge_dof,
             damping_ratio: s.damping_ratio,
             dof_damping: None,
@@ -312,13 +411,41 @@ impl StructuralModel {
             section_mass: m,
             pitch_inertia: inertia,
             mesh: Some(mesh),
-            flap: None,
-            switched: SwitchedSpring {
-                dof: plunge_dof + 1,
-                stiffness: s.pitch_stiffness,
-                inertia,
-            },
+            flap,
+            switched,
         }
+    }
+
+    /// The DOFs that carry a fictitious inertia in the basis ([`super::FictitiousMassBasis`])
+    /// with the inertia it scales with: the switched spring's, and on a flexible strip with
+    /// a hinge also the other spring's (the pitch spring's `I_α`, or the hinge's `I_β`), so
+    /// that the basis represents the local motion at both springs (Karpel & Wieseman 1994:
+    /// a fictitious mass at each DOF where a spring varies). The 3-DOF kinds keep every DOF.
+    pub fn fictitious_dofs(&self) -> Vec<(usize, f64)> {
+        let mut dofs = vec![(self.switched.dof, self.switched.inertia)];
+        if let (Some(_), Some(flap)) = (&self.mesh, &self.flap) {
+            dofs.push(if flap.dof == self.switched.dof {
+                (self.pitch_dof, self.pitch_inertia)
+            } else {
+                (flap.dof, flap.inertia)
+            });
+        }
+        dofs
+    }
+
+    /// The full-order DOF vector of a unit rigid flap rotation `z = (x − x_h)β·H(x − x_h)`
+    /// (β = 1 rad, trailing edge down) on a flexible strip with a hinge; `None` without a
+    /// flap, and on the 3-DOF kinds (where it is the unit vector of the flap DOF).
+    pub fn flap_rotation(&self) -> Option<DVector<f64>> {
+        let (mesh, flap) = (self.mesh.as_ref()?, self.flap?);
+        let node = flap.node?;
+        let mut u = DVector::zeros(self.dofs());
+        for i in node + 1..=mesh.elements {
+            u[2 * i] = mesh.node_position(i) - flap.hinge_x;
+            u[2 * i + 1] = 1.0;
+        }
+        u[flap.dof] = 1.0;
+        Some(u)
     }
 
     /// Number of DOFs of the full-order model.
@@ -355,10 +482,21 @@ impl StructuralModel {
 
     /// Rows `(N(x), N'(x))` mapping the DOF vector to the displacement `z(x)` (positive
     /// down) and slope `∂z/∂x` at chordwise position `x` (m from the leading edge): the
-    /// beam's Hermite shape functions, `z = h + (x − x_ea)α` for the 2-DOF kinds, and
+    /// beam's Hermite shape functions (those of the [`HingedBeam`] with a hinge, the slope
+    /// taken on the flap's side at `x_h`), `z = h + (x − x_ea)α` for the 2-DOF kinds, and
     /// `z = h + (x − x_ea)α + (x − x_hinge)β·H(x − x_hinge)` with a flap.
     pub fn interpolation(&self, x: f64) -> (Vec<f64>, Vec<f64>) {
         match (&self.mesh, &self.flap) {
+            (
+                Some(mesh),
+                Some(FlapHinge {
+                    node: Some(node), ..
+                }),
+            ) => HingedBeam {
+                mesh: mesh.clone(),
+                hinge_node: *node,
+            }
+            .interpolation(x),
             (Some(mesh), _) => mesh.interpolation(x),
             (None, Some(flap)) => {
                 let on_flap = x > flap.hinge_x;
@@ -550,3 +688,11 @@ mod flap_tests {
         assert_eq!(model.dofs(), 3);
     }
 }
+
+#[cfg(test)]
+#[path = "strip_flap_tests.rs"]
+mod strip_flap_tests;
+
+#[cfg(test)]
+#[path = "strip_flap_flutter_tests.rs"]
+mod strip_flap_flutter_tests;

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use freeplay_classify::ClassifyOptions;
 use freeplay_core::limits::Limits;
-use freeplay_core::model::{strict, NonlinearDof, StructureSpec};
+use freeplay_core::model::{strict, NonlinearDof};
 use freeplay_core::response::{LyapunovSettings, ResponseOptions};
 use freeplay_core::simulate::Integrator;
 use freeplay_core::{Airfoil, ModelSpec};
@@ -236,12 +236,10 @@ impl Sweep {
         for (i, b) in spec.boundaries.iter().enumerate() {
             b.validate(i, &model)?;
         }
-        if spec.initial_dof == Some(NonlinearDof::Flap)
-            && !matches!(model.structure, StructureSpec::TypicalSectionFlap(_))
-        {
+        if spec.initial_dof == Some(NonlinearDof::Flap) && !model.structure.has_flap() {
             return Err(SweepError::spec(
                 "initial_dof",
-                "\"flap\" needs a model with a flap (structure.kind \"typical_section_flap\")"
+                "\"flap\" needs a model with a flap (structure.kind \"typical_section_flap\", or a strip with structure.flap)"
                     .into(),
             ));
         }
