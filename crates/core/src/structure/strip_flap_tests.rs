@@ -24,7 +24,9 @@ pub(crate) fn flexible_flap_with(replacements: &[(&str, &str)]) -> ModelSpec {
 /// nodal values and slopes, `β` on the hinge DOF) equals the 3×3 matrix built from the
 /// plate's closed-form integrals (`m`, `S_α`, `I_α`, `S_β = μL_f²/2`, `I_β = μL_f³/3`,
 /// coupling `I_β + (x_h − x_ea)S_β`), and its stiffness projects to `diag(K_h, K_α, K_β)`
-/// (Hermite consistent mass integrates linear motions exactly: round-off, 1e-12).
+/// (Hermite consistent mass integrates linear motions exactly): round-off, measured 1.3e-16
+/// (mass) and 1.9e-15 (stiffness) relative, `ω_β` exact; bounds 1e-15, 2e-14 (8×, 10×),
+/// 1e-12 relative.
 #[test]
 fn rigid_strip_with_flap_is_the_hinged_beam_on_rigid_motions() {
     let flexible = flexible_flap_with(&[]);
@@ -46,15 +48,17 @@ fn rigid_strip_with_flap_is_the_hinged_beam_on_rigid_motions() {
     }
     t.set_column(2, &beta);
     let projected = t.transpose() * &f.mass * &t;
-    let e = (&projected - &r.mass).norm() / r.mass.norm();
-    assert!(e < 1e-12, "{e}\n{projected}\n{}", r.mass);
+    let em = (&projected - &r.mass).norm() / r.mass.norm();
     let kp = t.transpose() * f.stiffness() * &t;
-    let e = (&kp - r.stiffness()).norm() / r.stiffness().norm();
-    assert!(e < 1e-9, "{e}\n{kp}\n{}", r.stiffness());
+    let ek = (&kp - r.stiffness()).norm() / r.stiffness().norm();
+    eprintln!("rigid strip with flap: mass {em:.1e}, stiffness {ek:.1e} relative");
+    assert!(em < 1e-15, "{em}\n{projected}\n{}", r.mass);
+    assert!(ek < 2e-14, "{ek}\n{kp}\n{}", r.stiffness());
     // The file's ω_β = 1500 rad/s is √(K_β/I_β) of both.
     for m in [&f, &r] {
         let w = m.uncoupled_frequencies().flap.unwrap();
-        assert!((w - 1500.0).abs() < 1e-9, "{w}");
+        eprintln!("ω_β {w} rad/s ({:.1e} from 1500)", w - 1500.0);
+        assert!((w - 1500.0).abs() < 1e-12 * 1500.0, "{w}");
     }
 }
 
@@ -185,8 +189,8 @@ fn hinge_mode_matches_the_continuous_strip() {
         assert!((-1e-9..1e-3).contains(e), "{all:?}");
     }
     for pair in all.windows(2) {
-        for j in 0..4 {
-            assert!(pair[0][j] / pair[1][j] > 12.0, "mode {j}: {all:?}");
+        for (j, (coarse, fine)) in pair[0].iter().zip(&pair[1]).enumerate() {
+            assert!(coarse / fine > 12.0, "mode {j}: {all:?}");
         }
     }
 }
