@@ -367,11 +367,12 @@ pub fn respond_from(
     })
 }
 
-/// The samples of the switching output: pitch α, or the flap's β with the nonlinearity on
-/// its hinge (rad).
+/// The samples of the switching output: pitch α, the flap's β with the nonlinearity on
+/// its hinge (rad), or the plunge h with it on plunge (m).
 fn band_samples(ss: &StateSpace, simulation: &Simulation) -> Vec<f64> {
     match ss.outputs.band_dof {
         NonlinearDof::Flap => simulation.beta.clone(),
+        NonlinearDof::Plunge => simulation.samples.iter().map(|s| s.h).collect(),
         _ => simulation.samples.iter().map(|s| s.alpha).collect(),
     }
 }

@@ -25,8 +25,9 @@ pub enum Start {
     /// (`--a0-ratio`; for a model without freeplay, this many degrees).
     Ratio(f64),
     /// At rest with each listed DOF displaced by its ratio (`--initial DOF=RATIO,…`) of its
-    /// own half-gap, or of the classified nonlinearity's for a DOF without one (for plunge,
-    /// that half-gap's arc at one semichord, `R·s·b` m).
+    /// own half-gap (rad, or m for a plunge nonlinearity), or of the classified
+    /// nonlinearity's for a DOF without one (an angle and a length related by the arc at
+    /// one semichord: plunge beside an angle `R·s·b` m, see [`displaced_start`]).
     Displacements(Vec<(NonlinearDof, f64)>),
 }
 
@@ -58,7 +59,7 @@ pub enum RunError {
 /// The amplitude of one nonlinear DOF after the transient.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct DofAmplitude {
-    /// `max |x|` (rad).
+    /// `max |x|` (rad; m for plunge).
     pub max_abs: f64,
     /// `max |x|` over that DOF's half-gap.
     pub ratio: f64,
@@ -76,7 +77,8 @@ pub struct RunOutcome {
     /// The classified DOF's ratio the run started from (`--a0-ratio`, or the classified
     /// DOF's `--initial` ratio, 0 when it is not displaced).
     pub a0_ratio: f64,
-    /// The half-gap of the classified nonlinearity, rad (0 for the linear model).
+    /// The half-gap of the classified nonlinearity, rad (m on plunge; 0 for the linear
+    /// model).
     pub gap_rad: f64,
     /// Each nonlinear DOF's amplitude after the transient, in the model's order — reported
     /// for models with a flap or several nonlinearities (`None` otherwise: a pitch-only
@@ -139,7 +141,8 @@ pub fn simulate_with(
     };
     let summary = RunSummary::new(setup, &response, spectrum.as_ref());
     let several = !ss.secondary.is_empty();
-    let amplitudes = (airfoil.structure.flap.is_some() || several)
+    let plunge = ss.outputs.band_dof == NonlinearDof::Plunge;
+    let amplitudes = (airfoil.structure.flap.is_some() || several || plunge)
         .then(|| amplitudes(airfoil, &response, options.transient));
     Ok(RunOutcome {
         response,
@@ -167,9 +170,11 @@ impl RunOutcome {
     }
 }
 
-/// The state of a [`Start::Displacements`] and the largest angle in it (rad, for the
-/// divergence bound): each DOF's ratio of its own half-gap, or of the classified
-/// nonlinearity's for a DOF without one (plunge: `R·s·b` m).
+/// The state of a [`Start::Displacements`] and its largest displacement of the classified
+/// DOF's kind (an angle, rad, or the plunge, m: for the divergence bound): each DOF's
+/// ratio of its own half-gap, or of the classified nonlinearity's for a DOF without one,
+/// an angle and a length related by the arc at one semichord `b` (plunge beside an
+/// angle: `R·s·b` m; an angle beside a plunge: `R·s_h/b` rad).
 pub fn displaced_start(
     airfoil: &Airfoil,
     ss: &StateSpace,
@@ -177,21 +182,25 @@ pub fn displaced_start(
 ) -> Result<(nalgebra::DVector<f64>, f64), ModelError> {
     let own = airfoil.spec.nonlinearity_list();
     let classified = reference_angle(ss);
+    let b = airfoil.aero.semichord();
+    let length = |d: NonlinearDof| d == NonlinearDof::Plunge;
+    let classified_length = length(ss.outputs.band_dof);
     let mut largest: f64 = 0.0;
     let displacements: Vec<_> = list
         .iter()
         .map(|&(dof, ratio)| {
-            let gap = own
-                .iter()
-                .find(|(d, _)| *d == dof)
-                .map_or(classified, |(_, law)| law.gap_rad());
-            let value = ratio * gap;
-            if dof == NonlinearDof::Plunge {
-                (dof, value * airfoil.aero.semichord())
-            } else {
+            let value = match own.iter().find(|(d, _)| *d == dof) {
+                Some((_, law)) => ratio * law.half_gap(),
+                None => match (length(dof), classified_length) {
+                    (true, false) => ratio * classified * b,
+                    (false, true) => ratio * classified / b,
+                    _ => ratio * classified,
+                },
+            };
+            if length(dof) == classified_length {
                 largest = largest.max(value.abs());
-                (dof, value)
             }
+            (dof, value)
         })
         .collect();
     Ok((ss.initial_displacement(airfoil, &displacements)?, largest))
@@ -207,8 +216,8 @@ fn amplitudes(
 }
 
 /// Each nonlinearity of `spec` (in the model's order): its DOF's `max |x|` in
-/// `simulation` after `transient` (rad) and that over the DOF's own half-gap; a DOF the
-/// record has no sample of (a flap without a flap record, plunge) is left out. What
+/// `simulation` after `transient` (rad, or m for plunge) and that over the DOF's own
+/// half-gap; a DOF the record has no sample of (a flap without a flap record) is left out. What
 /// `simulate --json` reports as `"amplitudes"` and a sweep's map as
 /// `amplitude_ratio_<dof>`.
 pub fn dof_amplitudes(
@@ -220,17 +229,19 @@ pub fn dof_amplitudes(
     spec.nonlinearity_list()
         .into_iter()
         .filter_map(|(dof, law)| {
-            let max_abs = match dof {
-                NonlinearDof::Flap => sim.beta_max_abs(transient)?,
-                NonlinearDof::Pitch => sim
-                    .samples
+            let peak = |x: fn(&crate::simulate::Sample) -> f64| {
+                sim.samples
                     .iter()
                     .filter(|p| p.t >= transient)
-                    .map(|p| p.alpha.abs())
-                    .reduce(f64::max)?,
-                NonlinearDof::Plunge => return None,
+                    .map(|p| x(p).abs())
+                    .reduce(f64::max)
             };
-            let ratio = max_abs / law.gap_rad();
+            let max_abs = match dof {
+                NonlinearDof::Flap => sim.beta_max_abs(transient)?,
+                NonlinearDof::Pitch => peak(|p| p.alpha)?,
+                NonlinearDof::Plunge => peak(|p| p.h)?,
+            };
+            let ratio = max_abs / law.half_gap();
             Some((dof, DofAmplitude { max_abs, ratio }))
         })
         .collect()

@@ -147,19 +147,9 @@ fn energy_is_conserved_with_pitch_and_flap_freeplay() {
     let (s_beta, s_alpha) = (ss.gap, ss.secondary[0].law.half_gap);
     let gaps = [s_alpha, s_beta];
     let x0 = at_rest(&airfoil, &ss, [0.0, 4.0 * s_alpha, 3.0 * s_beta]);
-    let e0 = energy(&airfoil, &ss, &x0, gaps);
-    let mut worst: f64 = 0.0;
-    let mut switches = vec![0, 0];
-    for duration in [1.0, 20.0, 200.0] {
-        let sim = simulate(&ss, &x0, &options(duration, 0.1, Integrator::Exact)).unwrap();
-        let drift = (energy(&airfoil, &ss, &sim.final_state, gaps) - e0) / e0;
-        eprintln!(
-            "{duration} s: switches flap/pitch {:?}, energy drift {drift:.2e}",
-            sim.output_switches
-        );
-        worst = worst.max(drift.abs());
-        switches = sim.output_switches;
-    }
+    let (worst, switches) = energy_drift(&ss, &x0, &[1.0, 20.0, 200.0], 0.1, &|x| {
+        energy(&airfoil, &ss, x, gaps)
+    });
     assert!(switches.iter().all(|&k| k > 5000), "{switches:?}");
     assert!(worst < 2.5e-11, "{worst}");
 }
@@ -196,16 +186,7 @@ fn exact_matches_verner_with_two_nonlinearities() {
             .map(|(p, b)| (p.alpha, *b))
             .collect()
     };
-    let (a, b) = (early(&exact), early(&verner));
-    let peak = |f: &dyn Fn(&(f64, f64)) -> f64| a.iter().map(|v| f(v).abs()).fold(0.0, f64::max);
-    let diff = |f: &dyn Fn(&(f64, f64)) -> f64| {
-        a.iter()
-            .zip(&b)
-            .map(|(x, y)| (f(x) - f(y)).abs())
-            .fold(0.0, f64::max)
-            / peak(f)
-    };
-    let (d_alpha, d_beta) = (diff(&|v| v.0), diff(&|v| v.1));
+    let (d_alpha, d_beta) = relative_differences(&early(&exact), &early(&verner));
     eprintln!(
         "U = {u}: switches exact {:?}, Verner {:?}; over [0, 0.5 s] max |Δα|/max|α| {d_alpha:.2e}, max |Δβ|/max|β| {d_beta:.2e}; Verner {:?}",
         exact.output_switches, verner.output_switches, verner.stats
@@ -213,4 +194,43 @@ fn exact_matches_verner_with_two_nonlinearities() {
     assert!(exact.output_switches.iter().all(|&k| k > 10));
     assert_eq!(exact.output_switches, verner.output_switches);
     assert!(d_alpha < 2.5e-11 && d_beta < 2.5e-11, "{d_alpha} {d_beta}");
+}
+
+/// The worst relative drift of `energy` from `x0` over runs of each of `durations` (exact
+/// flow, output every `interval`), and the last run's switches per output.
+pub(super) fn energy_drift(
+    ss: &StateSpace,
+    x0: &DVector<f64>,
+    durations: &[f64],
+    interval: f64,
+    energy: &dyn Fn(&DVector<f64>) -> f64,
+) -> (f64, Vec<usize>) {
+    let e0 = energy(x0);
+    let mut worst: f64 = 0.0;
+    let mut switches = Vec::new();
+    for &duration in durations {
+        let sim = simulate(ss, x0, &options(duration, interval, Integrator::Exact)).unwrap();
+        let drift = (energy(&sim.final_state) - e0) / e0;
+        eprintln!(
+            "{duration} s: switches per output {:?}, energy drift {drift:.2e}",
+            sim.output_switches
+        );
+        worst = worst.max(drift.abs());
+        switches = sim.output_switches;
+    }
+    (worst, switches)
+}
+
+/// The largest difference of each of two sampled outputs between the records `a` and `b`
+/// over its largest magnitude in `a`.
+pub(super) fn relative_differences(a: &[(f64, f64)], b: &[(f64, f64)]) -> (f64, f64) {
+    let diff = |f: fn(&(f64, f64)) -> f64| {
+        let peak = a.iter().map(|v| f(v).abs()).fold(0.0, f64::max);
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (f(x) - f(y)).abs())
+            .fold(0.0, f64::max)
+            / peak
+    };
+    (diff(|v| v.0), diff(|v| v.1))
 }

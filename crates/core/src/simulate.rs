@@ -935,3 +935,7 @@ mod exact_tests;
 #[cfg(test)]
 #[path = "several_tests.rs"]
 mod several_tests;
+
+#[cfg(test)]
+#[path = "plunge_tests.rs"]
+mod plunge_tests;

@@ -5,7 +5,9 @@
 //!
 //! Output 0 is the switched spring's (the classified nonlinearity: its extrema are the
 //! Poincaré points, as with one nonlinearity), outputs `1…` the secondary springs' in
-//! order. The divergence bound applies to every output (all are angles, rad).
+//! order. The divergence bound applies to every output, scaled by each secondary's
+//! [`crate::statespace::SecondarySpring::bound_scale`] (1 between angles; a plunge output's
+//! bound is the angle's arc at one semichord).
 
 use nalgebra::{DVector, SVector};
 
@@ -22,7 +24,7 @@ use super::{
 use crate::statespace::StateSpace;
 
 /// The number of outputs the compiled multi-output paths take: the switched spring and
-/// one secondary (pitch and flap; plunge is refused by the model's validation).
+/// one secondary (any two of pitch, plunge and flap).
 pub(super) const OUTPUTS: usize = 2;
 
 /// Refuse a system with more outputs than [`OUTPUTS`].
@@ -35,6 +37,15 @@ pub(super) fn check_outputs(ss: &StateSpace) -> Result<(), SimulationError> {
             field: "nonlinearities",
             problem: format!("{m} switching outputs: the time response takes 1 or {OUTPUTS}"),
         })
+    }
+}
+
+/// The divergence bound of output `j` for the switched output's `bound`.
+fn bound_of(ss: &StateSpace, j: usize, bound: f64) -> f64 {
+    if j == 0 {
+        bound
+    } else {
+        bound * ss.secondary[j - 1].bound_scale
     }
 }
 
@@ -119,7 +130,7 @@ pub(super) fn run_exact<const N: usize>(
             &start,
             &MultiExactOptions {
                 duration: options.duration,
-                bound: [Some(options.divergence_bound); OUTPUTS],
+                bound: std::array::from_fn(|j| Some(bound_of(ss, j, options.divergence_bound))),
             },
             &mut recorder,
             &mut tangents,
@@ -151,7 +162,14 @@ pub(super) fn run_verner<const N: usize>(
     let counter = OutputSwitches {
         counts: &mut switches,
     };
-    let bounded = system.c.to_vec();
+    // Every output bounded by the one bound: each row over its bound's scale (exactly
+    // the row between angles).
+    let bounded = system
+        .c
+        .iter()
+        .enumerate()
+        .map(|(j, c)| c / bound_of(ss, j, 1.0))
+        .collect();
     let mut simulation = verner(ss, x0, options, (&system, region), bounded, counter)?;
     simulation.output_switches = switches.to_vec();
     Ok(simulation)

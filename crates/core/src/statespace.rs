@@ -69,7 +69,7 @@ pub struct StateSpace {
 }
 
 /// A nonlinearity besides the one the structure switches: a spring of stiffness `k`
-/// (N·m/rad) on the DOF with modal row `φ_j` that is linear in the nominal stiffness `K₀`
+/// (N·m/rad, or N/m on plunge) on the DOF with modal row `φ_j` that is linear in the nominal stiffness `K₀`
 /// (so in `A_r` of every region) and whose law replaces `k·x_j` by `f_j(x_j) = k_r x_j +
 /// m_r` ([`FreeplayLaw::affine`]): in region `r_j` of its output the system gains
 /// `ΔA = −M̄⁻¹(k_r − k)φ_jφ_jᵀ` in the `ū̇`–`ū` block (zero outside its gap, where
@@ -78,9 +78,9 @@ pub struct StateSpace {
 pub struct SecondarySpring {
     /// Its DOF.
     pub dof: NonlinearDof,
-    /// Its law (rad).
+    /// Its law (rad, or m on plunge).
     pub law: FreeplayLaw,
-    /// Its output `x_j = c_j·x` (rad).
+    /// Its output `x_j = c_j·x` (rad, or m on plunge).
     pub band: DVector<f64>,
     /// Its rate `ẋ_j`.
     pub band_rate: DVector<f64>,
@@ -88,6 +88,11 @@ pub struct SecondarySpring {
     pub a: [DMatrix<f64>; 3],
     /// `b` of each region of its output, at [`Region::index`].
     pub b: [DVector<f64>; 3],
+    /// Its divergence bound over the switched output's: 1 between two angles (or two
+    /// lengths), the semichord `b` (m/rad) for a plunge output beside a switched angle,
+    /// `1/b` for an angle beside a switched plunge (an angle and a length compared as the
+    /// arc at one semichord).
+    pub bound_scale: f64,
 }
 
 /// Output rows `y = row·x` (SI units, radians).
@@ -103,10 +108,10 @@ pub struct Outputs {
     pub h_dot: DVector<f64>,
     /// Leading-edge displacement z(0), positive down.
     pub w_le: DVector<f64>,
-    /// The switching output: the DOF of the freeplay law (`alpha`, or the flap's `beta`
-    /// with the nonlinearity on a flap hinge), the band's `c·x`.
+    /// The switching output: the DOF of the freeplay law (`alpha`, the flap's `beta` with
+    /// the nonlinearity on a flap hinge, or `h` on plunge), the band's `c·x`.
     pub band: DVector<f64>,
-    /// The switching output's rate (`α̇`, or the flap's `β̇`): its extrema are the
+    /// The switching output's rate (`α̇`, the flap's `β̇`, or `ḣ`): its extrema are the
     /// Poincaré section of every integrator.
     pub band_rate: DVector<f64>,
     /// The DOF of the switching output: the response is classified on it.
@@ -270,6 +275,8 @@ impl StateSpace {
             band_rate: row(0, phi_s),
             band_dof: if s.flap.is_some_and(|f| f.dof == s.switched.dof) {
                 NonlinearDof::Flap
+            } else if s.switched.dof == s.plunge_dof {
+                NonlinearDof::Plunge
             } else {
                 NonlinearDof::Pitch
             },
@@ -296,7 +303,14 @@ impl StateSpace {
                     }
                     (a, b)
                 };
+                let length = |d: NonlinearDof| d == NonlinearDof::Plunge;
+                let bound_scale = match (length(*dof), length(outputs.band_dof)) {
+                    (true, false) => b,
+                    (false, true) => 1.0 / b,
+                    _ => 1.0,
+                };
                 Ok(SecondarySpring {
+                    bound_scale,
                     dof: *dof,
                     law: *law,
                     band: row(n, &phi),
@@ -549,7 +563,10 @@ fn secondary_spring(
         (NonlinearDof::Pitch, _) => Ok((s.pitch_dof, s.pitch_stiffness)),
         (NonlinearDof::Flap, Some(flap)) => Ok((flap.dof, flap.stiffness)),
         (NonlinearDof::Flap, None) => refuse("the structure has no flap"),
-        (NonlinearDof::Plunge, _) => refuse("plunge nonlinearities are not yet supported"),
+        (NonlinearDof::Plunge, _) if s.mesh.is_some() => {
+            refuse("plunge nonlinearities are not yet supported on the flexible strip")
+        }
+        (NonlinearDof::Plunge, _) => Ok((s.plunge_dof, s.plunge_stiffness)),
     }
 }
 

@@ -91,13 +91,14 @@ pub fn run(args: &Args) -> Result<()> {
         linear,
     } = study;
     println!(
-        "model {}: describing-function LCOs (freeplay half-gap {}°); amplitudes A/s, mean pitch α_b/s",
+        "model {}: describing-function LCOs (freeplay half-gap {}); amplitudes A/s, mean pitch α_b/s",
         args.model.display(),
-        freeplay.gap_deg
+        freeplay.gap_text()
     );
     println!("linear flutter: {}", flutter_text(linear.as_ref()));
     let gain = match read_model(&args.model)?.nonlinear_dof() {
         freeplay_core::model::NonlinearDof::Flap => "N/K_β",
+        freeplay_core::model::NonlinearDof::Plunge => "N/K_h",
         _ => "N/K_α",
     };
     println!(

@@ -386,9 +386,9 @@ fn lco_figure(args: &LcoArgs) -> Result<()> {
         linear_flutter_speed: linear.map(|f| f.speed),
         branches,
         title: format!(
-            "Describing-function LCO: {} (s = {}°)",
+            "Describing-function LCO: {} (s = {})",
             file_name(&args.model),
-            freeplay.gap_deg
+            freeplay.gap_text()
         ),
     };
     let rendered = freeplay_plot::lco(&d, &path)?;

@@ -114,15 +114,15 @@ pub fn linear_law(spec: &crate::ModelSpec) -> Option<String> {
     } else {
         format!("nonlinearities[{}]", spec.classified_index())
     };
-    if fp.inner_stiffness_ratio == 1.0 {
+    let (gap_field, gap) = fp.gap_field();
+    if fp.inner_stiffness_ratio() == 1.0 {
         return Some(format!(
-            "{field}.inner_stiffness_ratio is 1: the restoring moment has the same stiffness inside and outside the gap, a linear law with no freeplay limit cycle to continue (continuation follows freeplay limit cycles; gap_deg {})",
-            fp.gap_deg
+            "{field}.inner_stiffness_ratio is 1: the restoring moment has the same stiffness inside and outside the gap, a linear law with no freeplay limit cycle to continue (continuation follows freeplay limit cycles; {gap_field} {gap})"
         ));
     }
-    if fp.gap_deg == 0.0 {
+    if gap == 0.0 {
         return Some(format!(
-            "{field}.gap_deg is 0: no gap, a linear law with no freeplay limit cycle to continue"
+            "{field}.{gap_field} is 0: no gap, a linear law with no freeplay limit cycle to continue"
         ));
     }
     None

@@ -33,7 +33,6 @@ use super::system::{AeroTable, FlutterSystem, Order};
 use super::vg::{vg, VgOptions};
 use crate::error::ModelError;
 use crate::freeplay::FreeplayLaw;
-use crate::model::FreeplaySpec;
 use crate::Airfoil;
 
 /// Options of the describing-function LCO analysis.
@@ -100,8 +99,8 @@ pub struct LcoResult {
 /// `linear_flutter_speed` (m/s) and `gap_deg` (the half-gap `s`, degrees).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LcoStudy {
-    /// The model's freeplay.
-    pub freeplay: FreeplaySpec,
+    /// The model's (classified) nonlinearity's law, in its DOF's units.
+    pub freeplay: crate::model::LawSpec,
     /// One LCO per amplitude, and the minimum.
     pub result: LcoResult,
     /// Linear flutter (V-g, `options.vg`) of the same model with the pitch spring in place.
@@ -166,7 +165,12 @@ struct LcoStudyJson {
     minimum_speed: Option<f64>,
     minimum: Option<LcoMinimumJson>,
     linear_flutter_speed: Option<f64>,
-    gap_deg: f64,
+    /// The half-gap of an angle's law, degrees (absent for plunge).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gap_deg: Option<f64>,
+    /// The half-gap of a plunge law, metres (absent for an angle).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gap_m: Option<f64>,
 }
 
 fn optional_one_based<S: Serializer>(
@@ -207,7 +211,11 @@ impl Serialize for LcoStudy {
                 frequency_hz: m.flutter.map(|f| f.frequency_hz),
             }),
             linear_flutter_speed: self.linear.map(|f| f.speed),
-            gap_deg: self.freeplay.gap_deg,
+            gap_deg: self.freeplay.angle().map(|fp| fp.gap_deg),
+            gap_m: match &self.freeplay {
+                crate::model::LawSpec::Length(l) => Some(l.gap_m),
+                crate::model::LawSpec::Angle(_) => None,
+            },
         }
         .serialize(serializer)
     }

@@ -413,17 +413,24 @@ mod tests {
         assert_eq!(base.field_number("structure.semichord"), Some(0.127));
         let m = base.with_field("nonlinearities.1.gap_deg", 0.75).unwrap();
         let list = m.nonlinearity_list();
-        assert_eq!((list[0].1.gap_deg, list[1].1.gap_deg), (2.12, 0.75));
+        assert_eq!(
+            (list[0].1.gap_field().1, list[1].1.gap_field().1),
+            (2.12, 0.75)
+        );
         assert_eq!(m.field_number("nonlinearities.1.gap_deg"), Some(0.75));
         let mut want = base.clone();
-        want.nonlinearities.as_mut().unwrap()[1].law.gap_deg = 0.75;
+        want.nonlinearities.as_mut().unwrap()[1].law =
+            crate::model::LawSpec::Angle(crate::model::FreeplaySpec {
+                gap_deg: 0.75,
+                ..want.nonlinearity_list()[1].1.angle().unwrap().clone()
+            });
         assert_eq!(m, want);
         let m = base.with_field("nonlinearities.0.preload", 1.5).unwrap();
-        assert_eq!(m.nonlinearity_list()[0].1.preload, 1.5);
+        assert_eq!(m.nonlinearity_list()[0].1.law().preload, 1.5);
         let m = model("conner-1997")
             .with_field("nonlinearities.0.gap_deg", 1.0)
             .unwrap();
-        assert_eq!(m.nonlinearity().unwrap().1.gap_deg, 1.0);
+        assert_eq!(m.nonlinearity().unwrap().1.gap_field().1, 1.0);
     }
 
     /// Each wrong list path is named, with why.

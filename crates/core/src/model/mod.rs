@@ -21,11 +21,12 @@
 mod field;
 mod flap;
 pub mod nonlinearity;
+mod nonlinearity_law;
 mod nonlinearity_serde;
 mod spec;
 pub mod strict;
 mod validate;
 
 pub use flap::{FlapDampingRatios, FlapSectionProperties, TypicalSectionFlapSpec};
-pub use nonlinearity::{NonlinearDof, NonlinearitySpec};
+pub use nonlinearity::{LawSpec, LengthLawSpec, NonlinearDof, NonlinearitySpec};
 pub use spec::*;

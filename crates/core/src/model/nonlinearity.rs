@@ -1,6 +1,8 @@
 //! The `"nonlinearities"` list of a model file: piecewise-linear springs on named DOFs, one
-//! entry per DOF (pitch, and the flap hinge of `typical_section_flap`); `"freeplay"` stays
-//! the shorthand for one on pitch. `"classify_dof"` names the nonlinearity whose spring the
+//! entry per DOF (pitch, plunge on the 2-DOF and flap sections, and the flap hinge of
+//! `typical_section_flap`); `"freeplay"` stays the shorthand for one on pitch. An angle's
+//! law is in degrees (`gap_deg`, `offset_deg`), the plunge's in metres (`gap_m`,
+//! `offset_m`; [`LawSpec`]). `"classify_dof"` names the nonlinearity whose spring the
 //! structure switches (the fictitious-mass basis is built for it) and whose response is
 //! classified: by default the first. The others switch in the state space as secondary
 //! springs ([`crate::statespace::SecondarySpring`]): the time response (`simulate`, a
@@ -9,7 +11,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::spec::{FreeplaySpec, ModelSpec, StructureSpec};
+pub use super::nonlinearity_law::{LawSpec, LengthLawSpec};
+use super::spec::{ModelSpec, StructureSpec};
 use crate::error::ModelError;
 
 /// The DOF a nonlinearity acts on (serialized in lower case).
@@ -21,7 +24,8 @@ pub enum NonlinearDof {
     Pitch,
     /// The flap hinge spring `K_β` (rad, trailing edge down): kind `typical_section_flap`.
     Flap,
-    /// The plunge spring (not yet supported).
+    /// The plunge spring `K_h` (m, positive down: the plunge `h` at the elastic axis):
+    /// kinds `rigid`, `typical_section` and `typical_section_flap`.
     Plunge,
 }
 
@@ -37,30 +41,33 @@ impl NonlinearDof {
 }
 
 /// One piecewise-linear spring: the general freeplay law `law` (gap, offset, preload, inner
-/// stiffness ratio; angles in degrees, the preload in N·m per metre span in the DOF's
-/// positive sense) on the DOF `dof`, whose linear spring is the law's outer stiffness.
+/// stiffness ratio) on the DOF `dof`, whose linear spring is the law's outer stiffness. For
+/// pitch and the flap the gap and offset are angles in degrees (`gap_deg`, `offset_deg`)
+/// and the preload a moment, N·m per metre span; for plunge they are lengths in metres
+/// (`gap_m`, `offset_m`) and the preload a force, N per metre span; each in the DOF's
+/// positive sense (nose up, trailing edge down, plunge down).
 ///
 /// In a file the law's fields sit beside `"dof"` in one object,
-/// `{"dof": "flap", "gap_deg": 2.12}`; unknown keys are refused with the field named (the
-/// reader is in `nonlinearity_serde.rs`).
+/// `{"dof": "flap", "gap_deg": 2.12}`, `{"dof": "plunge", "gap_m": 0.001}`; unknown keys
+/// are refused with the field named (the reader is in `nonlinearity_serde.rs`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct NonlinearitySpec {
     /// The DOF.
     pub dof: NonlinearDof,
-    /// The law, in the DOF's units (degrees for an angle).
+    /// The law, in the DOF's units (degrees for an angle, metres for plunge).
     #[serde(flatten)]
-    pub law: FreeplaySpec,
+    pub law: LawSpec,
 }
 
 impl ModelSpec {
     /// Every nonlinearity of the model in file order: the `"nonlinearities"` entries, or
     /// `"freeplay"` on pitch; empty for the linear model.
-    pub fn nonlinearity_list(&self) -> Vec<(NonlinearDof, FreeplaySpec)> {
+    pub fn nonlinearity_list(&self) -> Vec<(NonlinearDof, LawSpec)> {
         match (&self.freeplay, self.nonlinearities.as_deref()) {
             (_, Some(list)) if !list.is_empty() => {
                 list.iter().map(|n| (n.dof, n.law.clone())).collect()
             }
-            (Some(fp), _) => vec![(NonlinearDof::Pitch, fp.clone())],
+            (Some(fp), _) => vec![(NonlinearDof::Pitch, LawSpec::Angle(fp.clone()))],
             _ => Vec::new(),
         }
     }
@@ -76,13 +83,13 @@ impl ModelSpec {
     /// The classified nonlinearity and its DOF ([`ModelSpec::classified_index`]): the one
     /// whose spring the structure switches and whose response is classified; `None` for
     /// the linear model.
-    pub fn nonlinearity(&self) -> Option<(NonlinearDof, FreeplaySpec)> {
+    pub fn nonlinearity(&self) -> Option<(NonlinearDof, LawSpec)> {
         let index = self.classified_index();
         self.nonlinearity_list().into_iter().nth(index)
     }
 
     /// The other nonlinearities, in file order (empty with one or none).
-    pub fn secondary_nonlinearities(&self) -> Vec<(NonlinearDof, FreeplaySpec)> {
+    pub fn secondary_nonlinearities(&self) -> Vec<(NonlinearDof, LawSpec)> {
         let index = self.classified_index();
         let mut list = self.nonlinearity_list();
         if !list.is_empty() {
@@ -111,7 +118,9 @@ impl ModelSpec {
     }
 
     /// Check the `"nonlinearities"` list: at least one entry, one per DOF, each on a DOF
-    /// the structure has (`flap` on `typical_section_flap` only; `plunge` is refused), not
+    /// the structure has (`flap` on `typical_section_flap` only; `plunge` on the rigid
+    /// strip and the typical sections, not on the flexible strip), its law in the DOF's
+    /// units (an angle's `gap_deg` on pitch and flap, a length's `gap_m` on plunge), not
     /// together with `"freeplay"`; the law's fields with the freeplay's rules (errors name
     /// `nonlinearities[i].field`). `"classify_dof"` must name the DOF of a nonlinearity.
     pub(crate) fn validate_nonlinearities(&self) -> Result<(), ModelError> {
@@ -153,13 +162,34 @@ impl ModelSpec {
                     }
                 }
                 NonlinearDof::Plunge => {
-                    return Err(ModelError::invalid(
-                        &field,
-                        "\"plunge\" is not yet supported (its gap is a length, in metres): use \"pitch\" or \"flap\"",
-                    ))
+                    if matches!(self.structure, StructureSpec::Flexible(_)) {
+                        return Err(ModelError::invalid(
+                            &field,
+                            "\"plunge\" is not yet supported on the flexible strip: use structure.kind \"rigid\", \"typical_section\" or \"typical_section_flap\"",
+                        ));
+                    }
                 }
             }
-            entry.law.validate_at(&format!("nonlinearities[{i}]"))?;
+            let at = format!("nonlinearities[{i}]");
+            match (&entry.law, entry.dof) {
+                (LawSpec::Angle(_), NonlinearDof::Plunge) => {
+                    return Err(ModelError::invalid(
+                        format!("{at}.gap_deg"),
+                        "is an angle, but the plunge's gap is a length: give gap_m (and offset_m), in metres",
+                    ))
+                }
+                (LawSpec::Length(_), NonlinearDof::Pitch | NonlinearDof::Flap) => {
+                    return Err(ModelError::invalid(
+                        format!("{at}.gap_m"),
+                        format!(
+                            "is a length, but the {}'s gap is an angle: give gap_deg (and offset_deg), in degrees",
+                            entry.dof.name()
+                        ),
+                    ))
+                }
+                _ => {}
+            }
+            entry.law.validate_at(&at)?;
         }
         Ok(())
     }

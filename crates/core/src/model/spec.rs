@@ -502,10 +502,10 @@ impl ModelSpec {
         Ok(spec)
     }
 
-    /// The freeplay half-gap in radians (of the nonlinearity, on whichever DOF), 0 for the
-    /// linear model.
+    /// The freeplay half-gap of the classified nonlinearity in SI units (radians; metres
+    /// for a plunge nonlinearity), 0 for the linear model.
     pub fn gap_rad(&self) -> f64 {
-        self.nonlinearity().map_or(0.0, |(_, fp)| fp.gap_rad())
+        self.nonlinearity().map_or(0.0, |(_, law)| law.half_gap())
     }
 
     /// The freeplay law (of the nonlinearity, on whichever DOF:

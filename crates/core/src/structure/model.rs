@@ -37,17 +37,19 @@ pub struct UncoupledFrequencies {
 }
 
 /// The spring that switches (carries the model's freeplay law): the pitch spring for every
-/// kind but a flap section with its nonlinearity on the flap hinge. Its stiffness is left
+/// kind but a flap section with its nonlinearity on the flap hinge, or a model whose
+/// classified nonlinearity is on plunge (the plunge spring `K_h`). Its stiffness is left
 /// out of the nominal stiffness `K₀` and restored by [`StructuralModel::stiffness`]; the
 /// fictitious mass of the basis sits on its DOF.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SwitchedSpring {
     /// Index of its DOF.
     pub dof: usize,
-    /// Its stiffness, N·m/rad per metre span (`K_α`, or `K_β` on the flap).
+    /// Its stiffness, N·m/rad per metre span (`K_α`, or `K_β` on the flap; `K_h` on
+    /// plunge, N/m per metre span).
     pub stiffness: f64,
-    /// The inertia of its DOF (`I_α` about the EA, or `I_β` about the hinge), kg·m: the
-    /// scale of the fictitious inertia.
+    /// The inertia of its DOF (`I_α` about the EA, or `I_β` about the hinge, kg·m; the
+    /// section mass `m`, kg, on plunge): the scale of the fictitious inertia.
     pub inertia: f64,
 }
 
@@ -120,6 +122,34 @@ impl StructuralModel {
     /// typical section (`m = μπρb²`).
     pub fn from_spec(spec: &ModelSpec) -> Result<StructuralModel, ModelError> {
         spec.validate()?;
+        let model = Self::kind_from_spec(spec)?;
+        Ok(
+            if spec.nonlinear_dof() == crate::model::NonlinearDof::Plunge {
+                model.with_plunge_switched()
+            } else {
+                model
+            },
+        )
+    }
+
+    /// The model with the plunge spring `K_h` as the switched one (a plunge nonlinearity
+    /// classified): `K_h` leaves `K₀` and the pitch spring (the switched one of every kind
+    /// but the flap-switched section, which cannot carry a plunge switch too) returns to
+    /// it; the fictitious mass `m` (the section mass) sits on the plunge DOF. Validation
+    /// keeps plunge off the flexible strip, so `K₀`'s plunge entry is exactly `K_h`.
+    fn with_plunge_switched(mut self) -> StructuralModel {
+        let old = self.switched;
+        self.nominal_stiffness[(old.dof, old.dof)] += old.stiffness;
+        self.nominal_stiffness[(self.plunge_dof, self.plunge_dof)] = 0.0;
+        self.switched = SwitchedSpring {
+            dof: self.plunge_dof,
+            stiffness: self.plunge_stiffness,
+            inertia: self.section_mass,
+        };
+        self
+    }
+
+    fn kind_from_spec(spec: &ModelSpec) -> Result<StructuralModel, ModelError> {
         match &spec.structure {
             StructureSpec::Flexible(s) => {
                 Self::probe_dense(s.elements.unwrap_or(0))?;
