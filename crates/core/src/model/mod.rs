@@ -21,6 +21,7 @@
 mod field;
 mod flap;
 pub mod nonlinearity;
+mod nonlinearity_law;
 mod nonlinearity_serde;
 mod spec;
 pub mod strict;
@@ -28,6 +29,6 @@ mod strip_flap;
 mod validate;
 
 pub use flap::{FlapDampingRatios, FlapSectionProperties, TypicalSectionFlapSpec};
-pub use nonlinearity::{NonlinearDof, NonlinearitySpec};
+pub use nonlinearity::{LawSpec, LengthLawSpec, NonlinearDof, NonlinearitySpec};
 pub use spec::*;
 pub use strip_flap::StripFlapSpec;
