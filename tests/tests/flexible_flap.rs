@@ -83,7 +83,7 @@ fn simulate_the_flexible_strip_with_a_flap_freeplay() {
 }
 
 /// Bad input exits 2 naming the field, nothing on stdout: a hinge off the beam's nodes
-/// (with the nearest node), outside the chord, a flap nonlinearity on a strip without a
+/// (with the nearest node) or within round-off of the trailing edge, outside the chord, a flap nonlinearity on a strip without a
 /// flap, Theodorsen's strip theory on the flexible strip.
 #[test]
 fn bad_flap_input_names_the_field() {
@@ -92,6 +92,13 @@ fn bad_flap_input_names_the_field() {
         (
             "\"hinge\": 0.75",
             "\"hinge\": 0.7",
+            "structure.flap.hinge must fall on a beam node",
+        ),
+        // Within round-off of the trailing edge (hinge × 8 within 1e-9 of node 8): no
+        // element would be left to the flap.
+        (
+            "\"hinge\": 0.75",
+            "\"hinge\": 0.99999999995",
             "structure.flap.hinge must fall on a beam node",
         ),
         (
@@ -122,7 +129,7 @@ fn bad_flap_input_names_the_field() {
             let out = run(&[command, path.to_str().unwrap(), "--json"]);
             let err = String::from_utf8_lossy(&out.stderr);
             // `modes` builds no aerodynamics: the Theodorsen case is `flutter`'s.
-            if i == 3 && command == "modes" {
+            if i == 4 && command == "modes" {
                 assert_eq!(out.status.code(), Some(0), "{err}");
                 continue;
             }

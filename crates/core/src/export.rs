@@ -116,6 +116,12 @@ impl ExportedSystem {
         velocity: f64,
         a0_ratio: f64,
     ) -> Result<ExportedSystem, ModelError> {
+        if airfoil.spec.nonlinear_dof() == crate::model::NonlinearDof::Plunge {
+            return Err(ModelError::invalid(
+                "nonlinearities",
+                "a plunge nonlinearity (a gap in metres) cannot be exported yet: the file's law is an angle's (`half_gap_rad`, …)",
+            ));
+        }
         let ss = airfoil.system_at(velocity)?;
         let x0 = ss.initial_state(airfoil, a0_ratio * reference_angle(&ss))?;
         let region = |r: Region| {

@@ -26,8 +26,14 @@ pub struct StartArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub from_df: Option<f64>,
     /// `--from-df`: how the describing function's Q(k) is evaluated: directly at every k,
-    /// or interpolated from a table.
-    #[arg(long, value_enum, default_value = "direct")]
+    /// or interpolated from a table (refused with `--from-run`, which has no describing
+    /// function).
+    #[arg(
+        long,
+        value_enum,
+        default_value = "direct",
+        conflicts_with = "from_run"
+    )]
     pub q_evaluation: QEvaluationArg,
 }
 

@@ -64,10 +64,14 @@ impl StripFlapSpec {
         }
     }
 
-    /// The beam node of the hinge on a mesh of `elements` elements, if it falls on one.
+    /// The beam node of the hinge on a mesh of `elements` elements, if it falls on an
+    /// interior one (`1 ..= elements − 1`: a hinge within round-off of the trailing edge
+    /// would leave the flap no element).
     pub fn node(&self, elements: usize) -> Option<usize> {
         let node = self.hinge * elements as f64;
-        ((node - node.round()).abs() <= 1e-9).then(|| node.round() as usize)
+        ((node - node.round()).abs() <= 1e-9)
+            .then(|| node.round() as usize)
+            .filter(|&n| n >= 1 && n < elements)
     }
 
     /// Check the block (names under `structure.flap.`); `elements` is the flexible strip's
