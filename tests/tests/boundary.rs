@@ -131,27 +131,48 @@ fn boundary_follows_the_period_doubling_curve() {
 /// whose gap dip lies on the edge (its test function, the distance over s, below 1e-10).
 #[test]
 fn boundary_follows_the_grazing_curve() {
+    let v = ka800_curve("grazing", "170:195");
+    assert_eq!(v["kind"], "grazing");
+    let u = five_points_around(&v, 800.0, "U G");
+    assert!((u - 186.9246).abs() < 1e-4, "{u}");
+}
+
+/// The curve of `kind` over `structure.pitch_stiffness` (700:900) of the rigid K_α = 800
+/// section from its `U G` orbit at 190 m/s (α₀/s = 1), the branch over `speed_range`, 2
+/// points each way, as JSON.
+fn ka800_curve(kind: &str, speed_range: &str) -> serde_json::Value {
     let model = common::root().join("sweeps/models/rigid-ka800.json");
-    let v = run_json(&[
+    run_json(&[
         "boundary",
         model.to_str().unwrap(),
         "--from-run",
         "190,1",
         "--bifurcation",
-        "grazing",
+        kind,
         "--parameter",
         "structure.pitch_stiffness",
         "--range",
         "700:900",
         "--speed-range",
-        "170:195",
+        speed_range,
         "--max-points",
         "2",
         "--json",
-    ]);
-    assert_eq!(v["kind"], "grazing");
+    ])
+}
+
+/// The Neimark–Sacker curve over `structure.pitch_stiffness` of the rigid K_α = 800
+/// section from its `U G` orbit at 190 m/s (α₀/s = 1): the command runs (exit 0), the
+/// point at the model's K_α is the branch's torus, located at 200.774922592 m/s (the core
+/// test's fixed-speed crossing, to 1e-6 m/s), every
+/// point a `U G` orbit whose complex pair is on the unit circle (its test function,
+/// `|μ| − 1`, below 1e-10).
+#[test]
+fn boundary_follows_the_neimark_sacker_curve() {
+    let v = ka800_curve("neimark_sacker", "185:215");
+    assert_eq!(v["kind"], "neimark_sacker");
     let u = five_points_around(&v, 800.0, "U G");
-    assert!((u - 186.9246).abs() < 1e-4, "{u}");
+    assert!((u - 200.774922592).abs() < 1e-6, "{u}");
 }
 
 /// A curve of 5 points (`--max-points 2`) of `signature` through the model's `p0`, each
@@ -174,14 +195,13 @@ fn five_points_around(v: &serde_json::Value, p0: f64, signature: &str) -> f64 {
     start["velocity"].as_f64().unwrap()
 }
 
-/// Bad arguments exit 2 naming the option or field: a kind not built, an unknown kind, a
+/// Bad arguments exit 2 naming the option or field: an unknown kind, a
 /// range without the model's value or not `LO:HI`, a field that is not numeric, a start
 /// without an orbit; an `--output` that is a file.
 #[test]
 fn boundary_bad_arguments_exit_2() {
     let file = common::temp_file("boundary-not-a-dir", "x");
     for (args, needle) in [
-        (vec!["--bifurcation", "neimark_sacker"], "not built"),
         (vec!["--bifurcation", "hopf"], "--bifurcation"),
         (vec!["--range", "100:200"], "does not hold"),
         (vec!["--range", "100"], "--range"),

@@ -21,8 +21,7 @@ pub struct Args {
     /// Where the branch starts.
     #[command(flatten)]
     pub start: StartArgs,
-    /// The bifurcation to follow: fold, period_doubling, neimark_sacker or grazing (fold
-    /// and period_doubling are built).
+    /// The bifurcation to follow: fold, period_doubling, neimark_sacker or grazing.
     #[arg(long)]
     pub bifurcation: String,
     /// The parameter: a numeric model field by its dotted path, e.g.

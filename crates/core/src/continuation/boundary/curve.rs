@@ -4,7 +4,7 @@
 use nalgebra::DVector;
 
 use super::super::arclength::{tangent, Scaling};
-use super::super::orbit::{summarize, system_at};
+use super::super::orbit::{monodromy, summarize, system_at};
 use super::super::start::from_maximum;
 use super::super::{follow, grazing, BranchPoint, Orbit, Start};
 use super::corrector::{newton, Corrected};
@@ -12,6 +12,7 @@ use super::fold::{Border, Layout};
 use super::graze::{edge_distance, Graze};
 use super::model::{field_value, ParameterModel};
 use super::system::{condition_matrix, defining_system, test_value};
+use super::torus::{complex_pair, modulus_residual, torus_point};
 use super::{
     BifurcationKind, BoundaryCurve, BoundaryError, BoundaryOptions, BoundaryPoint, BoundaryStop,
     Codim2, DirectionStop, Parameter,
@@ -177,6 +178,14 @@ fn locate(
             })
         });
     }
+    if kind == BifurcationKind::NeimarkSacker {
+        return locate_torus(model, &branch.points, i, p0, p_scale).and_then(|found| {
+            found.ok_or(BoundaryError::NotLocated {
+                kind: name,
+                velocity,
+            })
+        });
+    }
     let candidates: Vec<Orbit> = match kind {
         BifurcationKind::PeriodDoubling => {
             // The located doubling between points i − 1 and i (its airspeed between
@@ -286,14 +295,66 @@ fn locate_grazing(
             b: DVector::zeros(0),
             c: DVector::zeros(0),
         };
-        let mut row = DVector::zeros(m + 3);
-        row[m + 1] = 1.0;
-        if let Some(c) = newton(model, &layout, &border, &y, &row, LOCATE_ITERATIONS)? {
-            let layout = Layout {
-                template: layout.orbit(&c.y).0,
-                ..layout
-            };
-            return Ok(Some((layout, c.y, c.border)));
+        if let Some(found) = at_fixed_parameter(model, layout, &border, &y)? {
+            return Ok(Some(found));
+        }
+    }
+    Ok(None)
+}
+
+/// Newton's method on the defining system of `layout` from `y` at its parameter; the
+/// layout of the located orbit, the point and its border (`None` if it does not converge).
+fn at_fixed_parameter(
+    model: &ParameterModel,
+    layout: Layout,
+    border: &Border,
+    y: &DVector<f64>,
+) -> Result<Option<(Layout, DVector<f64>, Border)>, BoundaryError> {
+    let mut row = DVector::zeros(y.len());
+    row[layout.m() + 1] = 1.0;
+    let Some(c) = newton(model, &layout, border, y, &row, LOCATE_ITERATIONS)? else {
+        return Ok(None);
+    };
+    let layout = Layout {
+        template: layout.orbit(&c.y).0,
+        ..layout
+    };
+    Ok(Some((layout, c.y, c.border)))
+}
+
+/// The Neimark–Sacker point `i` of a branch at `p0` (the first point past the crossing)
+/// located on its system: from the orbit of that point or of the one before it, the
+/// complex pair of multipliers nearest the unit circle and its eigenvector (which becomes
+/// the fixed normalisation `a`), then Newton's method at `p0` (`torus.rs`). `None` when no
+/// candidate converges.
+fn locate_torus(
+    model: &ParameterModel,
+    points: &[BranchPoint],
+    i: usize,
+    p0: f64,
+    p_scale: f64,
+) -> Result<Option<(Layout, DVector<f64>, Border)>, BoundaryError> {
+    let (airfoil, rfa) = model.at(p0)?;
+    let candidates = [i.checked_sub(1), Some(i)]
+        .into_iter()
+        .flatten()
+        .filter_map(|j| points.get(j))
+        .filter_map(|p| orbit_of(&airfoil, &rfa, p));
+    for orbit in candidates {
+        let ss = system_at(&airfoil, &rfa, orbit.velocity)?;
+        let Some(pair) = complex_pair(&monodromy(&ss, &orbit)) else {
+            continue;
+        };
+        let layout = Layout {
+            sc: Scaling::of(&orbit),
+            template: orbit.clone(),
+            p_scale,
+            condition: BifurcationKind::NeimarkSacker,
+            graze: None,
+        };
+        let (y, border) = torus_point(&layout, &orbit, p0, pair);
+        if let Some(found) = at_fixed_parameter(model, layout, &border, &y)? {
+            return Ok(Some(found));
         }
     }
     Ok(None)
@@ -328,8 +389,12 @@ fn watch(
     layout: &Layout,
     y: &DVector<f64>,
 ) -> Result<Option<(Border, f64)>, BoundaryError> {
-    if layout.condition == BifurcationKind::Grazing {
-        // Not watched: a fold or a doubling on a grazing curve is not reported.
+    if matches!(
+        layout.condition,
+        BifurcationKind::Grazing | BifurcationKind::NeimarkSacker
+    ) {
+        // Not watched: a fold or a doubling on a grazing or Neimark–Sacker curve is not
+        // reported.
         return Ok(None);
     }
     let kind = watched(layout.condition);
@@ -368,6 +433,7 @@ fn point(
     let ss = system_at(&airfoil, &rfa, orbit.velocity)?;
     let g = match layout.condition {
         BifurcationKind::Grazing => edge_distance(model, layout, y)?,
+        BifurcationKind::NeimarkSacker => modulus_residual(model, layout, y)?,
         kind => test_value(kind, model, layout, border, y)?.map_or(f64::NAN, |t| t.0),
     };
     Ok(BoundaryPoint {

@@ -28,6 +28,15 @@
 //! `m + 3` unknowns. The curve's own contact is exempt from the signature check below; no
 //! codimension-2 point is watched along it.
 //!
+//! **Neimark–Sacker** (`torus.rs`): the monodromy has a complex pair `e^{±iθ}` on the unit
+//! circle, the torus route out of a stable orbit. The extra unknowns are the pair's
+//! eigenvector `v = v_r + i v_i` and its angle `θ`; the conditions are `M v = e^{iθ} v` and
+//! `conj(a)ᵀ v = 1` (real and imaginary parts, `a` the eigenvector located at the start):
+//! `m + 2n + 2` equations in `m + 2n + 3` unknowns, started from the branch's point past
+//! its crossing (or the one before it) at the parameter's starting value. The point's test
+//! function is `|μ| − 1` of the multiplier nearest `e^{iθ}`; no codimension-2 point is
+//! watched along it.
+//!
 //! Along a fold or period-doubling curve the other condition is watched: where its test function changes sign
 //! between two points, a codimension-2 `fold_flip` point (a fold with a multiplier −1) is
 //! reported, the curve going on.
@@ -52,6 +61,7 @@ mod fold;
 mod graze;
 mod model;
 mod system;
+mod torus;
 
 #[cfg(test)]
 mod doubling_tests;
@@ -59,6 +69,8 @@ mod doubling_tests;
 mod graze_tests;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod torus_tests;
 
 use serde::Serialize;
 use thiserror::Error;
@@ -108,11 +120,14 @@ impl BifurcationKind {
     }
 
     /// Whether its boundary can be continued (the others are refused with
-    /// [`BoundaryError::NotBuilt`]).
+    /// [`BoundaryError::NotBuilt`]): every kind is.
     pub fn built(self) -> bool {
         matches!(
             self,
-            BifurcationKind::Fold | BifurcationKind::PeriodDoubling | BifurcationKind::Grazing
+            BifurcationKind::Fold
+                | BifurcationKind::PeriodDoubling
+                | BifurcationKind::NeimarkSacker
+                | BifurcationKind::Grazing
         )
     }
 }
@@ -186,7 +201,8 @@ pub struct BoundaryPoint {
     pub summary: OrbitSummary,
     /// The defining condition's test function at the point (fold: `g` of the bordered
     /// airspeed-free Jacobian; period doubling: `g` of the bordered `M + I`; grazing: the
-    /// extremum's distance to its edge over s).
+    /// extremum's distance to its edge over s; Neimark–Sacker: `|μ| − 1` of the multiplier
+    /// nearest `e^{iθ}`).
     pub test_function: f64,
     /// The orbit, for checks and for continuing from it.
     #[serde(skip)]
@@ -307,9 +323,7 @@ pub enum BoundaryError {
         velocity: f64,
     },
     /// The kind's boundary is not built.
-    #[error(
-        "--bifurcation {0}: the {0} boundary is not built yet (only fold, period_doubling and grazing)"
-    )]
+    #[error("--bifurcation {0}: the {0} boundary is not built yet")]
     NotBuilt(&'static str),
     /// The parameter's range is wrong or does not hold its starting value.
     #[error("parameter range {problem}")]

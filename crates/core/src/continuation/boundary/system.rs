@@ -1,7 +1,7 @@
 //! The defining system of a boundary's kind: the shooting equations and the test function
 //! of the matrix that is singular on the curve (fold: the airspeed-free shooting Jacobian,
 //! `fold.rs`; period doubling: the monodromy plus the identity, `doubling.rs`), or the
-//! grazing conditions (`graze.rs`).
+//! grazing conditions (`graze.rs`), or the complex pair on the unit circle (`torus.rs`).
 
 use nalgebra::{DMatrix, DVector};
 
@@ -10,6 +10,7 @@ use super::doubling::{doubling_system, shifted};
 use super::fold::{fold_system, shooting, test_function, Border, FoldSystem, Layout};
 use super::graze::grazing_system;
 use super::model::ParameterModel;
+use super::torus::torus_system;
 use super::BifurcationKind;
 
 /// The system of `kind` at `y`: `[F/D; g]`, its Jacobian and the next border (`None` where
@@ -24,6 +25,7 @@ pub(crate) fn defining_system(
     match kind {
         BifurcationKind::PeriodDoubling => doubling_system(model, layout, border, y),
         BifurcationKind::Grazing => grazing_system(model, layout, border, y),
+        BifurcationKind::NeimarkSacker => torus_system(model, layout, border, y),
         _ => fold_system(model, layout, border, y),
     }
 }

@@ -226,12 +226,9 @@ fn bad_requests_are_refused_naming_the_field() {
             .unwrap_err()
             .to_string()
     };
-    let k = parameter("structure.pitch_stiffness", (1500.0, 3500.0));
+    let k = parameter("structure.pitch_stiffness", (100.0, 200.0));
     let e = run(BifurcationKind::NeimarkSacker, &k);
-    assert!(
-        e.contains("neimark_sacker") && e.contains("not built"),
-        "{e}"
-    );
+    assert!(e.contains("does not hold") && e.contains("2400"), "{e}");
     let e = run(
         BifurcationKind::Fold,
         &parameter("structure.pitch_stiffness", (100.0, 200.0)),
