@@ -435,7 +435,7 @@ impl Model {
     /// A stability boundary by two-parameter continuation, as `freeplay boundary`: the LCO
     /// branch from `from_run` = (U m/s, α₀/s) or `from_df` = A/s is continued in airspeed
     /// (within `speed_range` = (lo, hi) m/s, default 0.5·U to 1.5·U) to its first
-    /// `bifurcation` ("fold", "period_doubling" or "grazing"), which is then followed in
+    /// `bifurcation` ("fold", "period_doubling", "neimark_sacker" or "grazing"), which is then followed in
     /// (`parameter`, airspeed): `parameter` a numeric model field by its dotted path (e.g.
     /// "structure.pitch_stiffness"), `range` = (lo, hi) in its units holding the model's
     /// value, at most `max_points` points per direction. The model must have one
