@@ -72,9 +72,9 @@ class Model:
                  from_df: Optional[float] = None,
                  speed_range: Optional[Tuple[float, float]] = None,
                  max_points: int = 50) -> Tuple[Json, "pa.Table"]:
-        """The stability boundary of ``bifurcation`` ("fold", "period_doubling", "neimark_sacker",
-        "grazing") over the
-        model field ``parameter`` (dotted path) in ``range``, from the LCO branch through
+        """The stability boundary of ``bifurcation`` ("fold", "period_doubling",
+        "neimark_sacker", "grazing") over the model field ``parameter`` (dotted path) in
+        ``range``, from the LCO branch through
         ``from_run`` = (U m/s, α₀/s) or ``from_df`` = A/s: ``(report, curve)``, the
         ``freeplay boundary --json`` dict and a pyarrow Table of the curve file's columns."""
 

@@ -65,7 +65,15 @@ fn a_plunge_law_in_the_wrong_units_or_exported_is_refused() {
     ];
     for (i, (law, field)) in cases.iter().enumerate() {
         let m = model(&format!("plunge-bad-{i}.json"), law);
-        let out = run(&["simulate", m.to_str().unwrap(), "--velocity", "1", "--json"]);
+        let out = run(&[
+            "simulate",
+            m.to_str().unwrap(),
+            "--velocity",
+            "1",
+            "--a0-ratio",
+            "1",
+            "--json",
+        ]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{err}");
         assert!(err.contains(field), "{field}: {err}");
