@@ -47,13 +47,11 @@ impl Spectrum {
         let (dt, u) = resample_uniform(t, y);
         let n = u.len();
         let mean = u.iter().sum::<f64>() / n as f64;
+        let window = crate::fft::hann(n);
         let mut buf: Vec<Complex<f64>> = u
             .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                let w = 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / (n - 1) as f64).cos();
-                Complex::new((v - mean) * w, 0.0)
-            })
+            .zip(window.iter())
+            .map(|(v, w)| Complex::new((v - mean) * w, 0.0))
             .collect();
         crate::fft::forward(n).process(&mut buf);
         let power = buf[..=n / 2].iter().map(|c| c.norm_sqr()).collect();
