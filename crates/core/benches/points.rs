@@ -4,7 +4,9 @@
 //!
 //! `cargo bench -p freeplay-core --bench points` (part of `make bench`). The ci grid pass is
 //! timed by hand (each point once per integrator, the same state spaces, classification
-//! included, as a sweep point runs); criterion times one LCO point and the product.
+//! included, as a sweep point runs); criterion times one LCO point and the product. A
+//! breakdown pass splits a point's time into classification, recording, the exact flow's
+//! set-up, the output intervals with the extrema of α, and the switches.
 
 use std::time::Instant;
 
@@ -141,6 +143,7 @@ fn bench(c: &mut Criterion) {
         matvec * 1e9,
         floor * 1e3
     );
+    breakdown(&airfoil, &systems, &a0);
     full_order();
     let ss = StateSpace::new(&airfoil, &rfa, 180.0, s).unwrap();
     for integrator in [Integrator::Exact, Integrator::Verner] {
@@ -168,6 +171,137 @@ fn bench(c: &mut Criterion) {
         });
     }
     c.bench_function("matvec 12x12", |b| b.iter(|| black_box(&m) * black_box(x)));
+}
+
+/// Where a ci point's time goes, per non-divergent point (best of 5 passes over the grid,
+/// one thread): the whole `respond` (the sweep's work), its `simulate` (the exact flow with
+/// the recorded samples, the flow's set-up included), the exact flow's set-up
+/// (`ExactFlow::new`), the propagation alone (no observer), and the same propagation with
+/// the band moved out of reach (no switches: the output intervals and the extrema of α
+/// only). Their differences: classification, recording, the switches (per switch).
+fn breakdown(airfoil: &Airfoil, systems: &[StateSpace], a0: &[f64]) {
+    use freeplay_core::response::reference_angle;
+    use freeplay_core::simulate::simulate;
+    use freeplay_ode::{propagate, DeadBand, ExactFlow, ExactOptions, TangentSet};
+    const N: usize = 12;
+    let options = ResponseOptions::default();
+    let matrix = |m: &nalgebra::DMatrix<f64>| SMatrix::<f64, N, N>::from_fn(|r, c| m[(r, c)]);
+    let vector = |v: &nalgebra::DVector<f64>| SVector::<f64, N>::from_fn(|r, _| v[r]);
+    let mut points = Vec::new();
+    for ss in systems.iter().filter(|ss| ss.size() == N) {
+        for &r in a0 {
+            let response = respond(airfoil, ss, r, &options).unwrap();
+            if response.class == Some(ResponseClass::Divergent) {
+                continue;
+            }
+            let alpha0 = r * reference_angle(ss);
+            let system = DeadBand {
+                a: ss.a.each_ref().map(matrix),
+                b: ss.b.each_ref().map(vector),
+                c: vector(&ss.outputs.band),
+                s: ss.gap,
+                centre: ss.law.offset,
+            };
+            let far = DeadBand {
+                centre: 1e6,
+                ..system.clone()
+            };
+            points.push((ss, r, alpha0, system, far));
+        }
+    }
+    let best = |f: &dyn Fn() -> usize| -> (f64, usize) {
+        let mut best = f64::INFINITY;
+        let mut count = 0;
+        for _ in 0..5 {
+            let start = Instant::now();
+            count = f();
+            best = best.min(start.elapsed().as_secs_f64());
+        }
+        (best / points.len() as f64, count)
+    };
+    let (respond_s, _) = best(&|| {
+        points
+            .iter()
+            .map(|(ss, r, ..)| respond(airfoil, ss, *r, &options).unwrap().poincare.len())
+            .sum()
+    });
+    let (simulate_s, _) = best(&|| {
+        points
+            .iter()
+            .map(|(ss, _, alpha0, ..)| {
+                let x0 = ss.initial_state(airfoil, *alpha0).unwrap();
+                let o = options.simulation_options(ss, *alpha0).unwrap();
+                simulate(ss, &x0, &o).unwrap().stats.switches
+            })
+            .sum()
+    });
+    let (setup_s, _) = best(&|| {
+        points
+            .iter()
+            .map(|(_, _, _, system, _)| {
+                ExactFlow::new(system, options.output_interval)
+                    .unwrap()
+                    .cells()
+            })
+            .sum()
+    });
+    let run = |far: bool| {
+        let flows: Vec<_> = points
+            .iter()
+            .map(|(ss, _, alpha0, system, away)| {
+                let flow = ExactFlow::new(if far { away } else { system }, options.output_interval)
+                    .unwrap();
+                let x0 = vector(&ss.initial_state(airfoil, *alpha0).unwrap());
+                let bound = options
+                    .simulation_options(ss, *alpha0)
+                    .unwrap()
+                    .divergence_bound;
+                (flow, x0, bound)
+            })
+            .collect();
+        let (seconds, _) = best(&|| {
+            flows
+                .iter()
+                .map(|(flow, x0, bound)| {
+                    let o = ExactOptions {
+                        duration: options.duration,
+                        bound: Some(*bound),
+                    };
+                    let out = propagate(flow, x0, &o, &mut (), &mut TangentSet::none()).unwrap();
+                    out.stats.switches
+                })
+                .sum()
+        });
+        let (switches, extrema) = flows.iter().fold((0, 0), |(s, e), (flow, x0, bound)| {
+            let o = ExactOptions {
+                duration: options.duration,
+                bound: Some(*bound),
+            };
+            let out = propagate(flow, x0, &o, &mut (), &mut TangentSet::none()).unwrap();
+            (s + out.stats.switches, e + out.stats.events)
+        });
+        let n = flows.len() as f64;
+        (seconds, switches as f64 / n, extrema as f64 / n)
+    };
+    let (flow_s, switches, extrema) = run(false);
+    let (far_s, _, far_extrema) = run(true);
+    println!(
+        "bench points: breakdown of {} non-divergent ci points, one thread, per point: respond \
+         {:.3} ms = simulate {:.3} ms (exact-flow set-up {:.3} ms, propagation without \
+         observer {:.3} ms, recording and the rest {:.3} ms) + classification and the rest \
+         {:.3} ms; the propagation: {switches:.0} switches and {extrema:.0} extrema per \
+         point, without switches (band out of reach: {far_extrema:.0} extrema) {:.3} ms, so \
+         {:.2} us per switch",
+        points.len(),
+        respond_s * 1e3,
+        simulate_s * 1e3,
+        setup_s * 1e3,
+        flow_s * 1e3,
+        (simulate_s - setup_s - flow_s) * 1e3,
+        (respond_s - simulate_s) * 1e3,
+        far_s * 1e3,
+        (flow_s - far_s) / switches * 1e6,
+    );
 }
 
 /// The full 18-DOF model (108 states), flexible K_α = 2400, 160 m/s, α₀/s = 2: the exact
