@@ -1,7 +1,7 @@
 //! `Model.continue_lco`: a limit-cycle family by continuation, as `freeplay continue`
 //! computes it: its `--json` report and the rows of its branch files.
 
-use freeplay_core::continuation::{df_lco_with, linear_law, ContinuationError, Family, Start};
+use freeplay_core::continuation::{df_start, linear_law, ContinuationError, Family, Start};
 use freeplay_core::flutter::{AeroTable, QEvaluation};
 use freeplay_core::{Airfoil, ModelSpec};
 use freeplay_sweep::continuation::ContinueError;
@@ -79,7 +79,7 @@ pub(crate) fn start(airfoil: &Airfoil, from: From) -> Result<(Start, &'static st
             }
             // Q(k) evaluated as `freeplay continue --from-df` does by default (interpolated).
             let table = AeroTable::with_evaluation(QEvaluation::default());
-            let df = df_lco_with(airfoil, a, &table).map_err(|e| error("from_df", e))?;
+            let df = df_start(airfoil, a, &table).map_err(|e| error("from_df", e))?;
             Ok((Start::Df(df), "from_df"))
         }
     }

@@ -16,9 +16,9 @@ use crate::input::InputError;
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// The model file (JSON); it must have one nonlinearity (a "freeplay" on pitch, or one
-    /// "nonlinearities" entry, e.g. on a flap hinge) or two "nonlinearities" entries (then
-    /// `--from-run` only: each segment's signature has one letter per nonlinearity, the
-    /// classified one first).
+    /// "nonlinearities" entry, e.g. on a flap hinge) or two "nonlinearities" entries (each
+    /// segment's signature then has one letter per nonlinearity, the classified one first;
+    /// `--from-df` starts from the multi-input describing function).
     pub model: PathBuf,
     /// Where the branch starts.
     #[command(flatten)]
@@ -58,12 +58,6 @@ pub fn run(args: &Args) -> Result<()> {
         true,
     )?;
     if several_nonlinearities(&airfoil) {
-        if args.start.from_df.is_some() {
-            return Err(InputError(
-                "--from-df: the model has several nonlinearities, whose orbits start from a time response only: use --from-run U,A0".into(),
-            )
-            .into());
-        }
         if args.follow_period_doubling {
             return Err(InputError(
                 "--follow-period-doubling: the model has several nonlinearities, whose period doublings are reported but not switched onto".into(),

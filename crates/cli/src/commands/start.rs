@@ -2,7 +2,7 @@
 //! `--from-df A_OVER_S`) and their `A:B` / `A,B` number pairs.
 
 use anyhow::Result;
-use freeplay_core::continuation::{df_lco_with, ContinuationError, Start};
+use freeplay_core::continuation::{df_start, ContinuationError, Start};
 use freeplay_core::{Airfoil, ModelSpec};
 
 use super::flutter::QEvaluationArg;
@@ -22,7 +22,8 @@ pub struct StartArgs {
     )]
     pub from_run: Option<String>,
     /// Start from the describing-function LCO of amplitude A/s (> 1) at its DF speed,
-    /// stable or unstable: its first harmonic corrected by Newton's method, e.g. `1.5`.
+    /// stable or unstable: its first harmonic corrected by Newton's method, e.g. `1.5`
+    /// (with two nonlinearities the multi-input DF's, A/s the classified one's).
     #[arg(long, allow_negative_numbers = true)]
     pub from_df: Option<f64>,
     /// `--from-df`: how the describing function's Q(k) is evaluated: interpolated from a
@@ -74,7 +75,7 @@ pub(crate) fn start(args: &StartArgs, airfoil: &Airfoil) -> Result<Start> {
                 .into());
             }
             Start::Df(
-                df_lco_with(airfoil, a, &args.q_evaluation.table()).map_err(|e| match e {
+                df_start(airfoil, a, &args.q_evaluation.table()).map_err(|e| match e {
                     // A start that could not be built is the user's choice of start (exit 2),
                     // naming the option; numerical failures are not.
                     ContinuationError::NoOrbit(why) => {

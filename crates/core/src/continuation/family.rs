@@ -103,6 +103,9 @@ pub struct Family {
     /// With several nonlinearities, every point's amplitude of each output, in the first
     /// branch's point order ([`super::multi_family`]); `None` with one.
     pub amplitudes: Option<Vec<super::Amplitudes>>,
+    /// With several nonlinearities and a describing-function start, how its orbit was
+    /// reached ([`super::multi_orbit_from_df`]); `None` otherwise.
+    pub df_start: Option<super::DfStartPath>,
 }
 
 /// Continue the family through `orbit` (the start's, see [`Start::orbit`]) both ways in
@@ -141,6 +144,7 @@ pub fn family(
         doubled,
         switch_failures: follow_doublings.then_some(failures),
         amplitudes: None,
+        df_start: None,
     })
 }
 
@@ -185,6 +189,10 @@ pub struct FirstBranchSummary<'a> {
     /// The switches onto doubled branches that failed (only when they were followed).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub period_doubling_switch_failures: Option<&'a [SwitchFailure]>,
+    /// How a describing-function start with several nonlinearities reached its orbit
+    /// (`"first_harmonic"` or `"time_response"`; only then).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub df_start: Option<super::DfStartPath>,
 }
 
 /// Where a doubled branch was born: the period doubling on branch `branch`.
@@ -273,6 +281,7 @@ impl Family {
                 .map_or(NonlinearDof::Pitch, |p| p.summary.dof),
             facts: BranchFacts::of(&self.branch),
             period_doubling_switch_failures: self.switch_failures.as_deref(),
+            df_start: self.df_start,
         }
     }
 
@@ -369,6 +378,7 @@ mod tests {
             }],
             switch_failures: None,
             amplitudes: None,
+            df_start: None,
         };
         let v = serde_json::to_value(family.report(3, Some("out".into()))).unwrap();
         assert_eq!(v["start"]["from_run"]["a0_ratio"], 1.0);

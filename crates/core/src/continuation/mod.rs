@@ -63,7 +63,8 @@
 //! nonlinearity's first): its orbits ([`MultiOrbit`], `multi_orbit.rs`) have one region per
 //! output per segment, a junction where one output crosses its edge, the same phase,
 //! Jacobian and monodromy (no saltation: every law is continuous at its edges); they start
-//! from a settled run ([`multi_orbit_from_run`]) and are followed by the same corrector
+//! from a settled run ([`multi_orbit_from_run`]) or from the multi-input describing
+//! function's first harmonic ([`multi_orbit_from_df`]) and are followed by the same corrector
 //! ([`follow_multi`]: folds and multiplier crossings as below, grazing of any output located
 //! and carried through into the new signature, a corner located and the branch stopped
 //! there). The residual, Newton, the corrector and the step loop (`course.rs`) are generic
@@ -82,6 +83,7 @@ mod course;
 mod doubling;
 mod family;
 mod grazing;
+mod multi_df_start;
 mod multi_family;
 mod multi_grazing;
 mod multi_orbit;
@@ -97,6 +99,8 @@ mod walk;
 #[cfg(test)]
 mod flap_tests;
 #[cfg(test)]
+mod multi_df_tests;
+#[cfg(test)]
 mod multi_tests;
 #[cfg(test)]
 mod test_flows;
@@ -109,6 +113,7 @@ pub use family::{
     family, BranchFacts, DoubledBranch, DoubledBranchSummary, DoublingOrigin, Family, FamilyReport,
     FirstBranchSummary, NumberedSummary, PointRow, Start, SwitchFailure,
 };
+pub use multi_df_start::{df_start, multi_df_lco_with, multi_orbit_from_df, DfStartPath};
 pub use multi_family::{multi_family, several_nonlinearities};
 pub use multi_orbit::{
     correct_multi, monodromy_multi, multipliers_multi, MultiOrbit, MultiSegment,

@@ -2,7 +2,7 @@
 //! settled time response, with every output's amplitudes.
 
 use super::{
-    follow_multi, multi_orbit_from_run, ContinuationError, ContinuationOptions, Family, Start,
+    follow_multi, multi_orbit_from_df, multi_orbit_from_run, ContinuationError, ContinuationOptions, Family, Start,
 };
 use crate::aero::RationalApproximation;
 use crate::response::ResponseOptions;
@@ -15,10 +15,11 @@ pub fn several_nonlinearities(airfoil: &Airfoil) -> bool {
 }
 
 /// The family through the start of a model with several nonlinearities: the orbit the
-/// time response from `start` settles on ([`multi_orbit_from_run`]), followed both ways in
-/// airspeed ([`follow_multi`]); its points carry every output's amplitude
-/// ([`Family::amplitudes`]). Only [`Start::Run`] (a describing-function start of several
-/// nonlinearities is refused, naming `from_df`); no period-doubled branch is followed.
+/// time response from [`Start::Run`] settles on ([`multi_orbit_from_run`]), or the
+/// multi-input describing function's LCO of [`Start::Df`] corrected
+/// ([`multi_orbit_from_df`], the path it took in [`Family::df_start`]), followed both ways
+/// in airspeed ([`follow_multi`]); its points carry every output's amplitude
+/// ([`Family::amplitudes`]). No period-doubled branch is followed.
 pub fn multi_family(
     airfoil: &Airfoil,
     rfa: &RationalApproximation,
@@ -26,22 +27,23 @@ pub fn multi_family(
     options: &ContinuationOptions,
 ) -> Result<Family, ContinuationError> {
     super::require_freeplay(airfoil)?;
-    let Start::Run { velocity, a0_ratio } = start else {
-        return Err(ContinuationError::Option {
-            field: "from_df",
-            problem:
-                "a model with several nonlinearities starts from a time response (--from-run) only"
-                    .into(),
-        });
-    };
     options.validate()?;
-    let orbit = multi_orbit_from_run(
-        airfoil,
-        rfa,
-        velocity,
-        a0_ratio,
-        &ResponseOptions::default(),
-    )?;
+    let (orbit, df_start) = match start {
+        Start::Run { velocity, a0_ratio } => (
+            multi_orbit_from_run(
+                airfoil,
+                rfa,
+                velocity,
+                a0_ratio,
+                &ResponseOptions::default(),
+            )?,
+            None,
+        ),
+        Start::Df(df) => {
+            let (orbit, path) = multi_orbit_from_df(airfoil, rfa, &df)?;
+            (orbit, Some(path))
+        }
+    };
     let found = follow_multi(airfoil, rfa, &orbit, options)?;
     Ok(Family {
         start,
@@ -49,5 +51,6 @@ pub fn multi_family(
         doubled: Vec::new(),
         switch_failures: None,
         amplitudes: Some(found.amplitudes),
+        df_start,
     })
 }

@@ -46,7 +46,7 @@ pub fn multi_orbit_from_run(
 }
 
 /// The orbit through the maximum `x_max` of output 0 (frequency estimate `f`, Hz).
-fn from_maximum_multi(
+pub(super) fn from_maximum_multi(
     ss: &StateSpace,
     velocity: f64,
     x_max: &DVector<f64>,
@@ -57,7 +57,14 @@ fn from_maximum_multi(
     follow.output_interval = 1e-2 / f;
     let run = simulate(ss, x_max, &follow)?;
     let period = return_time(&run, top, f)?;
-    let segments = cut(ss, x_max, period);
+    let mut flows: HashMap<Vec<Region>, (DMatrix<f64>, DVector<f64>)> = HashMap::new();
+    let dt = period / STEPS as f64;
+    let segments = cut(ss, x_max, period, |_, regions, x| {
+        let (phi, gamma) = flows
+            .entry(regions.to_vec())
+            .or_insert_with(|| product_flow(ss, regions, dt));
+        &*phi * x + &*gamma
+    });
     if segments.len() < 2 {
         return Err(ContinuationError::NoOrbit(
             "the orbit never reaches a gap edge (a linear oscillation)".into(),
@@ -80,22 +87,25 @@ fn from_maximum_multi(
     Ok(one_lap(ss, &orbit).unwrap_or(orbit))
 }
 
-/// The segments of the response from `x0` over `period`: marched on each product region's
-/// exact flow in [`STEPS`] steps, a segment ended where an output leaves its region (the
-/// crossing placed by linear interpolation of that output between the steps; several in
-/// one step in the order of their interpolated times).
-fn cut(ss: &StateSpace, x0: &DVector<f64>, period: f64) -> Vec<MultiSegment> {
+/// The segments of a motion from `x0` over `period`: `advance(t, regions, x)` the state at
+/// `t` from the state `x` one step of [`STEPS`] earlier, in the product region `regions`
+/// (the response: that region's exact flow; the DF's first harmonic: the harmonic at `t`);
+/// a segment ended where an output leaves its region (the crossing placed by linear
+/// interpolation of that output between the steps; several in one step in the order of
+/// their interpolated times).
+pub(super) fn cut(
+    ss: &StateSpace,
+    x0: &DVector<f64>,
+    period: f64,
+    mut advance: impl FnMut(f64, &[Region], &DVector<f64>) -> DVector<f64>,
+) -> Vec<MultiSegment> {
     let dt = period / STEPS as f64;
-    let mut flows: HashMap<Vec<Region>, (DMatrix<f64>, DVector<f64>)> = HashMap::new();
     let mut regions = regions_of(ss, x0);
     let mut x = x0.clone();
     let mut segments = Vec::new();
     let mut t_start = 0.0;
     for step in 0..STEPS {
-        let (phi, gamma) = flows
-            .entry(regions.clone())
-            .or_insert_with(|| product_flow(ss, &regions, dt));
-        let y = &*phi * &x + &*gamma;
+        let y = advance((step + 1) as f64 * dt, &regions, &x);
         let t0 = step as f64 * dt;
         let mut crossings: Vec<(f64, usize, Region)> = (0..output_count(ss))
             .filter_map(|j| {

@@ -8,7 +8,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 use crate::aero::RationalApproximation;
-use crate::flutter::{lco_at, AeroTable, FlutterPoint, LcoOptions};
+use crate::flutter::{lco_at, AeroTable, DofGain, FlutterPoint, LcoOptions};
 use crate::response::{respond, ResponseOptions};
 use crate::simulate::{simulate, SimulationOptions};
 use crate::statespace::StateSpace;
@@ -55,8 +55,28 @@ pub(super) fn settled<O>(
             "the response at {velocity} m/s diverges"
         )));
     }
+    settle_from(
+        ss,
+        response.simulation.final_state.clone(),
+        f,
+        options,
+        build,
+    )
+}
+
+/// The orbit `build` makes from the first maximum of the switching output after `x_end`
+/// (the end of a record, frequency estimate `f`, Hz) once the response there has returned
+/// to it, simulated one more record of `options` at a time (at most [`EXTRA_RECORDS`])
+/// while it has not ([`settled`]'s loop).
+pub(super) fn settle_from<O>(
+    ss: &StateSpace,
+    mut x_end: DVector<f64>,
+    f: f64,
+    options: &ResponseOptions,
+    build: impl Fn(&StateSpace, f64, &DVector<f64>, f64) -> Result<O, ContinuationError>,
+) -> Result<O, ContinuationError> {
+    let velocity = ss.velocity;
     let bound = 1e3 * ss.gap.max(1e-3);
-    let mut x_end = response.simulation.final_state.clone();
     let mut record = 0;
     loop {
         match from_record_end(ss, velocity, &x_end, f, &build) {
@@ -239,6 +259,10 @@ pub struct DfLco {
     pub frequency_hz: f64,
     /// `dU/dA > 0` by central differences at A/s ± 0.1 % (the DF stability rule).
     pub stable: bool,
+    /// With two nonlinearities, the other one's DOF, amplitude ratio and gain at the LCO
+    /// (the multi-input DF, [`super::multi_df_lco_with`]); absent with one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub other: Option<DofGain>,
 }
 
 /// The describing-function LCO of `airfoil` at `amplitude_ratio` (> 1), its speed,
@@ -293,6 +317,7 @@ pub fn df_lco_with(
         velocity: centre.speed,
         frequency_hz: centre.frequency_hz,
         stable: slope > 0.0,
+        other: None,
     })
 }
 
@@ -327,35 +352,11 @@ pub fn orbit_from_df(
 
 /// The first-harmonic orbit of `df` on `ss` (see [`orbit_from_df`]).
 fn harmonic_guess(ss: &StateSpace, df: &DfLco) -> Result<Orbit, ContinuationError> {
-    let n = ss.size();
     let nf = crate::freeplay::describing_function(df.amplitude_ratio);
     let (a_gap, a_engaged) = (&ss.a[Region::Gap.index()], &ss.a[Region::Upper.index()]);
     let a_eq = a_gap + (a_engaged - a_gap) * nf;
     let omega = std::f64::consts::TAU * df.frequency_hz;
-    let target = Complex64::new(0.0, omega);
-    let lambda = a_eq
-        .clone()
-        .complex_eigenvalues()
-        .iter()
-        .copied()
-        .filter(|l| l.im > 0.0)
-        .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))
-        .ok_or_else(|| {
-            ContinuationError::NoOrbit(
-                "the equivalent linear system at the DF speed has no oscillatory mode".into(),
-            )
-        })?;
-    // Inverse iteration with a shift just off the eigenvalue.
-    let shift = lambda * Complex64::new(1.0 + 1e-9, 1e-9);
-    let m = a_eq.map(|x| Complex64::new(x, 0.0)) - DMatrix::<Complex64>::identity(n, n) * shift;
-    let lu = m.lu();
-    let mut v = DVector::<Complex64>::from_element(n, Complex64::new(1.0, 0.0));
-    for _ in 0..3 {
-        v = lu.solve(&v).ok_or_else(|| {
-            ContinuationError::NoOrbit("singular inverse iteration on the DF mode".into())
-        })?;
-        v /= Complex64::new(v.norm(), 0.0);
-    }
+    let (lambda, v) = equivalent_mode(&a_eq, omega)?;
     let alpha_row = ss.outputs.band.map(|x| Complex64::new(x, 0.0));
     let pitch = alpha_row.dot(&v);
     if pitch.norm() < 1e-12 {
@@ -392,4 +393,39 @@ fn harmonic_guess(ss: &StateSpace, df: &DfLco) -> Result<Orbit, ContinuationErro
             .collect(),
         starts: times[..5].iter().map(|&t| at(t)).collect(),
     })
+}
+
+/// The eigenvalue `λ` of the equivalent linear system `a_eq` nearest `iω` (`omega`,
+/// rad/s; upper half-plane) and its eigenvector (unit norm, by three steps of inverse
+/// iteration with a shift just off `λ`).
+pub(super) fn equivalent_mode(
+    a_eq: &DMatrix<f64>,
+    omega: f64,
+) -> Result<(Complex64, DVector<Complex64>), ContinuationError> {
+    let n = a_eq.nrows();
+    let target = Complex64::new(0.0, omega);
+    let lambda = a_eq
+        .clone()
+        .complex_eigenvalues()
+        .iter()
+        .copied()
+        .filter(|l| l.im > 0.0)
+        .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))
+        .ok_or_else(|| {
+            ContinuationError::NoOrbit(
+                "the equivalent linear system at the DF speed has no oscillatory mode".into(),
+            )
+        })?;
+    // Inverse iteration with a shift just off the eigenvalue.
+    let shift = lambda * Complex64::new(1.0 + 1e-9, 1e-9);
+    let m = a_eq.map(|x| Complex64::new(x, 0.0)) - DMatrix::<Complex64>::identity(n, n) * shift;
+    let lu = m.lu();
+    let mut v = DVector::<Complex64>::from_element(n, Complex64::new(1.0, 0.0));
+    for _ in 0..3 {
+        v = lu.solve(&v).ok_or_else(|| {
+            ContinuationError::NoOrbit("singular inverse iteration on the DF mode".into())
+        })?;
+        v /= Complex64::new(v.norm(), 0.0);
+    }
+    Ok((lambda, v))
 }

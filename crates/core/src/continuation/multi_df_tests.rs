@@ -1,0 +1,114 @@
+//! The describing-function start with several nonlinearities (issue 25): Conner's section
+//! as shipped (per-DOF damping) with the flap freeplay (±2.12°, classified) and a pitch
+//! freeplay of ±0.5°, from the multi-input DF at A_β/s = 10.4 (23.5045 m/s, on the DF's
+//! rising branch; `freeplay simulate` settles there on a period-1 LCO, the multi-input DF
+//! test (c) of `flutter/multi_describing_tests.rs`), Q(k) interpolated as
+//! `freeplay continue --from-df` evaluates it by default.
+
+use super::multi_orbit::multi_system_at;
+use super::test_flows::verner;
+use super::*;
+use crate::flutter::{AeroTable, QEvaluation};
+use crate::response::ResponseOptions;
+use crate::statespace::StateSpace;
+use crate::test_support::model_text;
+use crate::{Airfoil, ModelSpec};
+
+/// Conner's section with the flap freeplay and a ±0.5° pitch freeplay.
+fn conner_flap_pitch() -> Airfoil {
+    let text = model_text("conner-1997").replace(
+        r#"[{ "dof": "flap", "gap_deg": 2.12 }]"#,
+        r#"[{ "dof": "flap", "gap_deg": 2.12 }, { "dof": "pitch", "gap_deg": 0.5 }]"#,
+    );
+    Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
+}
+
+/// The DF LCO at A_β/s = 10.4, the orbit its start reaches, the path, and the system.
+fn df_start_orbit(airfoil: &Airfoil) -> (DfLco, MultiOrbit, DfStartPath, StateSpace) {
+    let table = AeroTable::with_evaluation(QEvaluation::Interpolated);
+    let df = df_start(airfoil, 10.4, &table).unwrap();
+    let rfa = airfoil.rfa_at(df.velocity).unwrap();
+    let (orbit, path) = multi_orbit_from_df(airfoil, &rfa, &df).unwrap();
+    let ss = multi_system_at(airfoil, &rfa, df.velocity).unwrap();
+    (df, orbit, path, ss)
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// (1) and (2). The start orbit closes under Verner (rtol 1e-12) over its period: measured
+/// 1.6e-12 of the state's size (Verner's own error over one period, as the run start's
+/// 9.9e-13 in `multi_tests.rs`), bound 1e-11 (6×). It is the orbit `--from-run` corrects
+/// from the response at the same speed from β₀/s = 2 (signature `UU UG UL GL LL LG LU GU`,
+/// stable): start states 2.1e-13 of the state's size apart, period 1.7e-16, max|β|/s
+/// 2.7e-14 and max|α|/s 4.1e-14 relative (round-off: both are Newton's solution from two
+/// time responses that settle on the one attractor); bounds 2e-12, 1e-15, 3e-13, 4e-13
+/// (6–11×). On this section the first harmonic is not in Newton's basin, so the start
+/// goes through the time response from the harmonic's start state (`time_response`).
+#[test]
+fn the_df_start_with_two_nonlinearities_is_the_run_start() {
+    let airfoil = conner_flap_pitch();
+    let (df, orbit, path, ss) = df_start_orbit(&airfoil);
+    let x0 = &orbit.starts[0];
+    let closure = (&verner(&ss, x0, orbit.period()) - x0).amax() / x0.amax();
+    let rfa = airfoil.rfa_at(df.velocity).unwrap();
+    let run =
+        multi_orbit_from_run(&airfoil, &rfa, df.velocity, 2.0, &ResponseOptions::default())
+            .unwrap();
+    let (from_df, a_df) = summarize_multi(&ss, &orbit).unwrap();
+    let (from_run, a_run) = summarize_multi(&ss, &run).unwrap();
+    let start = (&run.starts[0] - x0).amax() / x0.amax();
+    let period = rel(from_df.period, from_run.period);
+    let flap = rel(a_df.0[0].ratio, a_run.0[0].ratio);
+    let pitch = rel(a_df.0[1].ratio, a_run.0[1].ratio);
+    eprintln!(
+        "DF start {path:?} at {} m/s: {} T {:.12e} stable {} |β|/s {} |α|/s {}; closure {closure:.2e}; \
+         against the run start: start {start:.2e} period {period:.2e} flap {flap:.2e} pitch {pitch:.2e}",
+        df.velocity, from_df.signature, from_df.period, from_df.stable, a_df.0[0].ratio, a_df.0[1].ratio
+    );
+    assert_eq!(path, DfStartPath::TimeResponse);
+    assert!(closure < 1e-11, "{closure:e}");
+    assert_eq!(from_df.signature, from_run.signature);
+    assert_eq!(from_df.signature, "UU UG UL GL LL LG LU GU");
+    assert!(from_df.stable && from_run.stable);
+    assert!(start < 2e-12, "{start:e}");
+    assert!(period < 1e-15, "{period:e}");
+    assert!(flap < 3e-13, "{flap:e}");
+    assert!(pitch < 4e-13, "{pitch:e}");
+}
+
+/// (3) The DF's prediction against the exact orbit it starts (second method here,
+/// approximate: the DF is first-harmonic). Measured: max|β|/s 10.4 vs 10.484 (0.80 %),
+/// max|α|/s 104.11 vs 91.50 (13.8 %: near the closed-gap flutter speed 23.806 m/s dU/dA → 0,
+/// so the DF's small speed error is a large amplitude error, as against the time domain in
+/// the multi-input DF's test (c)), frequency 6.0226 vs 6.0498 Hz (0.45 %). Bounds 2 %,
+/// 30 %, 1 % (2.2–2.5 × measured). The DF's `other` names the pitch, its gain the law's at
+/// its ratio to 8.4e-12 (the last iterate's gain, within the fixed point's 1e-9 on the
+/// ratio; bound 1e-10).
+#[test]
+fn the_multi_input_df_predicts_the_orbit_it_starts() {
+    let airfoil = conner_flap_pitch();
+    let (df, orbit, _, ss) = df_start_orbit(&airfoil);
+    let (summary, amplitudes) = summarize_multi(&ss, &orbit).unwrap();
+    let other = df.other.unwrap();
+    let flap = rel(df.amplitude_ratio, amplitudes.0[0].ratio);
+    let pitch = rel(other.amplitude_ratio, amplitudes.0[1].ratio);
+    let frequency = rel(df.frequency_hz, summary.frequency_hz);
+    eprintln!(
+        "DF |β|/s {} |α|/s {} {} Hz; orbit {} {} {} Hz; differences {flap:.2e} {pitch:.2e} {frequency:.2e}",
+        df.amplitude_ratio,
+        other.amplitude_ratio,
+        df.frequency_hz,
+        amplitudes.0[0].ratio,
+        amplitudes.0[1].ratio,
+        summary.frequency_hz
+    );
+    assert_eq!(other.dof, crate::model::NonlinearDof::Pitch);
+    let law = ss.secondary[0].law;
+    let gain = (other.gain - law.describing_function(other.amplitude_ratio)).abs();
+    assert!(gain < 1e-10, "{gain:e}");
+    assert!(flap < 0.02, "{flap:e}");
+    assert!(pitch < 0.30, "{pitch:e}");
+    assert!(frequency < 0.01, "{frequency:e}");
+}
