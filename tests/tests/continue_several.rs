@@ -1,6 +1,7 @@
 //! `freeplay continue` on a model with two nonlinearities (issue 25): Conner's section with
 //! its flap freeplay (±2.12°, classified) and a pitch freeplay (±4°), from the periodic LCO
-//! the 15 m/s response from β₀/s = 2 settles on.
+//! the 15 m/s response from β₀/s = 2 settles on; and with a ±0.5° pitch freeplay from the
+//! multi-input describing function (`--from-df`).
 
 mod common;
 
@@ -74,9 +75,10 @@ fn continue_follows_a_two_nonlinearity_lco_from_a_run() {
     assert!(String::from_utf8_lossy(&table.stdout).contains("max|β|/s"));
 }
 
-/// A model with two nonlinearities: `--from-df` and `--follow-period-doubling` refused
-/// (exit 2, naming the option); three nonlinearities refused naming `nonlinearities`;
-/// `boundary` still refuses two.
+/// A model with two nonlinearities: `--follow-period-doubling` refused (exit 2, naming the
+/// option), and `--from-df` on a law the multi-input describing function does not take
+/// (a pitch gap with an offset: naming the option and the field); three nonlinearities
+/// refused naming `nonlinearities`; `boundary` still refuses two.
 #[test]
 fn continue_with_two_nonlinearities_refuses_what_it_cannot_do() {
     let model = with_pitch("continue-several-bad.json");
@@ -88,7 +90,15 @@ fn continue_with_two_nonlinearities_refuses_what_it_cannot_do() {
         assert!(err.contains(needle), "{args:?}: {err}");
         assert!(out.stdout.is_empty());
     };
-    refused(&["continue", m, "--from-df", "1.5"], "--from-df");
+    let offset = with_second(
+        "continue-several-offset.json",
+        r#"{ "dof": "pitch", "gap_deg": 0.5, "offset_deg": 0.1 }"#,
+    );
+    let offset = offset.to_str().unwrap();
+    refused(
+        &["continue", offset, "--from-df", "10.4"],
+        "--from-df: nonlinearities[1].offset_deg",
+    );
     refused(
         &[
             "continue",
@@ -164,4 +174,64 @@ fn continue_with_two_nonlinearities_goes_through_a_grazing() {
     assert!(v["folds"].as_array().unwrap().len() == 1, "{}", v["folds"]);
     let stops = v["stops"].as_array().unwrap();
     assert!(stops[1].as_str().unwrap().contains("a corner"), "{stops:?}");
+}
+
+/// `--from-df` with two nonlinearities (Conner's section with the flap and a ±0.5° pitch
+/// freeplay, A_β/s = 10.4): the start is the multi-input DF's LCO (`start.from_df` with the
+/// pitch's ratio and gain in `other`, 23.5045 m/s), reached through the time response from
+/// its first harmonic's start state (`df_start`: `time_response`, the core test
+/// `the_df_start_with_two_nonlinearities_is_the_run_start`), and its point 0 is the orbit
+/// `--from-run` corrects at that speed: period and max|β|/s, max|α|/s equal to 1e-12
+/// relative (measured 0 to 4e-14 in the core test; the bound 25× that, two processes of the
+/// same code); stable, signature `UU UG UL GL LL LG LU GU`.
+#[test]
+fn continue_from_df_with_two_nonlinearities() {
+    let model = with_second(
+        "continue-several-df.json",
+        r#"{ "dof": "pitch", "gap_deg": 0.5 }"#,
+    );
+    let m = model.to_str().unwrap();
+    let df = run_json(&["continue", m, "--from-df", "10.4", "--max-points", "1", "--json"]);
+    assert_eq!(df["df_start"], "time_response", "{df}");
+    let start = &df["start"]["from_df"];
+    assert_eq!(start["amplitude_ratio"], 10.4);
+    assert_eq!(start["other"]["dof"], "pitch");
+    assert!(start["other"]["amplitude_ratio"].as_f64().unwrap() > 1.0);
+    let u = start["velocity"].as_f64().unwrap();
+    assert!((u - 23.5045).abs() < 1e-4, "{u}");
+    let from_run = run_json(&[
+        "continue",
+        m,
+        "--from-run",
+        &format!("{u},2"),
+        "--max-points",
+        "1",
+        "--json",
+    ]);
+    assert!(from_run.get("df_start").is_none());
+    let point0 = |v: &serde_json::Value| {
+        v["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["point"] == 0)
+            .unwrap()
+            .clone()
+    };
+    let (a, b) = (point0(&df), point0(&from_run));
+    assert_eq!(a["velocity"].as_f64().unwrap(), u);
+    assert_eq!(a["signature"], "UU UG UL GL LL LG LU GU");
+    assert_eq!(a["signature"], b["signature"]);
+    assert_eq!(a["stable"], true);
+    let rel = |x: &serde_json::Value, y: &serde_json::Value| {
+        let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+        (x - y).abs() / y.abs()
+    };
+    assert!(rel(&a["period"], &b["period"]) < 1e-12, "{a} {b}");
+    for dof in ["flap", "pitch"] {
+        let (x, y) = (&a["amplitudes"][dof]["ratio"], &b["amplitudes"][dof]["ratio"]);
+        assert!(rel(x, y) < 1e-12, "{dof}: {x} {y}");
+    }
+    let table = run(&["continue", m, "--from-df", "10.4", "--max-points", "1"]);
+    assert!(table.status.success());
 }

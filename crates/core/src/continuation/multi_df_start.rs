@@ -43,6 +43,7 @@ use crate::flutter::{multi_lco_at, AeroTable, LcoOptions, MultiLcoOptions, Multi
 use crate::response::ResponseOptions;
 use crate::simulate::{simulate, SimulationOptions, Stop};
 use crate::statespace::StateSpace;
+use crate::error::ModelError;
 use crate::Airfoil;
 
 /// How a describing-function start with several nonlinearities reached its orbit.
@@ -78,8 +79,8 @@ pub fn df_start(
 /// `A_c/s_c ± 0.1 %` (as [`df_lco_with`]; a side without a converged LCO counts as an
 /// infinite speed). Reduced order, default V-g options and fixed-point tolerance, as
 /// `freeplay lco`. A fixed point that stops unconverged is [`ContinuationError::NoOrbit`]
-/// naming its [`MultiStop`]; a law the multi-input DF refuses (offset, preload) is the
-/// model's error naming its field.
+/// naming its [`MultiStop`], and so is a law the multi-input DF refuses (offset,
+/// preload), naming its field.
 pub fn multi_df_lco_with(
     airfoil: &Airfoil,
     amplitude_ratio: f64,
@@ -105,7 +106,15 @@ pub fn multi_df_lco_with(
         },
         ..MultiLcoOptions::default()
     };
-    let at = |a: f64| multi_lco_at(airfoil, table, a, &options);
+    // A law the multi-input DF refuses is the start's: no DF orbit to start from.
+    let at = |a: f64| {
+        multi_lco_at(airfoil, table, a, &options).map_err(|e| match e {
+            ModelError::Invalid { field, problem } => {
+                ContinuationError::NoOrbit(format!("{field}: {problem}"))
+            }
+            other => other.into(),
+        })
+    };
     let delta = 1e-3 * (amplitude_ratio - 1.0).min(1.0);
     let side = |a: f64| at(a).map(|p| p.flutter.map_or(f64::INFINITY, |f| f.speed));
     // Three fixed points in parallel, each a pure function of its amplitude (as
@@ -169,15 +178,18 @@ pub fn multi_orbit_from_df(
     if let Ok(orbit) = correct_multi(&ss, &guess) {
         return Ok((orbit, DfStartPath::FirstHarmonic));
     }
+    let no_orbit = |why: String| {
+        ContinuationError::NoOrbit(format!(
+            "Newton's method did not converge on the describing function's first harmonic at {} m/s, and {why}",
+            df.velocity
+        ))
+    };
     let options = ResponseOptions::default();
     let mut record = SimulationOptions::new(options.duration, 1e3 * ss.gap.max(1e-3))?;
     record.output_interval = options.duration;
     let run = simulate(&ss, &guess.starts[0], &record)?;
     if run.stop != Stop::End {
-        return Err(ContinuationError::NoOrbit(format!(
-            "Newton's method did not converge on the describing function's first harmonic, and the response at {} m/s from its start state diverges",
-            df.velocity
-        )));
+        return Err(no_orbit("the response from its start state diverges".into()));
     }
     let orbit = settle_from(
         &ss,
@@ -185,7 +197,16 @@ pub fn multi_orbit_from_df(
         df.frequency_hz,
         &options,
         from_maximum_multi,
-    )?;
+    )
+    .map_err(|e| match e {
+        ContinuationError::NoOrbit(why) | ContinuationError::Option { problem: why, .. } => {
+            no_orbit(format!("the response from its start state gives no orbit ({why})"))
+        }
+        ContinuationError::NotConverged { .. } => no_orbit(format!(
+            "the orbit the response from its start state reaches does not correct ({e})"
+        )),
+        other => other,
+    })?;
     Ok((orbit, DfStartPath::TimeResponse))
 }
 
