@@ -184,12 +184,12 @@ fn bad_initial_displacements_are_refused() {
 /// The commands that support one nonlinearity refuse several (exit 2, naming
 /// `nonlinearities`; a sweep's `continuation` naming it), never running on the first
 /// alone; the linear analyses (all springs engaged) run. (A sweep's map of several runs:
-/// `sweep_several.rs`; `lco` on several, the multi-input DF: `lco_several.rs`.)
+/// `sweep_several.rs`; `lco` on several, the multi-input DF: `lco_several.rs`; `continue`
+/// on two, from a run or the multi-input DF: `continue_several.rs`.)
 #[test]
 fn one_nonlinearity_commands_refuse_several() {
     let model = both("several-refused.json", "");
     let m = model.to_str().unwrap();
-    assert_refused(&["continue", m, "--from-df", "1.5"], "nonlinearities");
     let export = temp_file("several-export.json", "");
     assert_refused(
         &[

@@ -432,7 +432,8 @@ impl Model {
     /// Limit-cycle branches by continuation (pseudo-arclength in airspeed with shooting on
     /// the piecewise-linear system, Floquet multipliers for stability): the family through
     /// the periodic orbit the response at `from_run` = (U m/s, α₀/s) settles on, or through
-    /// the describing-function LCO of amplitude `from_df` = A/s (> 1), followed both ways
+    /// the describing-function LCO of amplitude `from_df` = A/s (> 1; with two
+    /// nonlinearities the multi-input DF's, A/s the classified one's), followed both ways
     /// within `speed_range` = (lo, hi) m/s (default 0.5·U to 1.5·U), at most `max_points`
     /// points per direction; with `follow_period_doubling` the period-2T branches born at
     /// its period doublings too. The model must have a "freeplay".
