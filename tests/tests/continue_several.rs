@@ -191,7 +191,15 @@ fn continue_from_df_with_two_nonlinearities() {
         r#"{ "dof": "pitch", "gap_deg": 0.5 }"#,
     );
     let m = model.to_str().unwrap();
-    let df = run_json(&["continue", m, "--from-df", "10.4", "--max-points", "1", "--json"]);
+    let df = run_json(&[
+        "continue",
+        m,
+        "--from-df",
+        "10.4",
+        "--max-points",
+        "1",
+        "--json",
+    ]);
     assert_eq!(df["df_start"], "time_response", "{df}");
     let start = &df["start"]["from_df"];
     assert_eq!(start["amplitude_ratio"], 10.4);
@@ -229,7 +237,10 @@ fn continue_from_df_with_two_nonlinearities() {
     };
     assert!(rel(&a["period"], &b["period"]) < 1e-12, "{a} {b}");
     for dof in ["flap", "pitch"] {
-        let (x, y) = (&a["amplitudes"][dof]["ratio"], &b["amplitudes"][dof]["ratio"]);
+        let (x, y) = (
+            &a["amplitudes"][dof]["ratio"],
+            &b["amplitudes"][dof]["ratio"],
+        );
         assert!(rel(x, y) < 1e-12, "{dof}: {x} {y}");
     }
     let table = run(&["continue", m, "--from-df", "10.4", "--max-points", "1"]);

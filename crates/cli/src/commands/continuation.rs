@@ -57,13 +57,11 @@ pub fn run(args: &Args) -> Result<()> {
         "--out",
         true,
     )?;
-    if several_nonlinearities(&airfoil) {
-        if args.follow_period_doubling {
-            return Err(InputError(
-                "--follow-period-doubling: the model has several nonlinearities, whose period doublings are reported but not switched onto".into(),
-            )
-            .into());
-        }
+    if several_nonlinearities(&airfoil) && args.follow_period_doubling {
+        return Err(InputError(
+            "--follow-period-doubling: the model has several nonlinearities, whose period doublings are reported but not switched onto".into(),
+        )
+        .into());
     }
     let start = start(&args.start, &airfoil)?;
     let speed_range = match &args.speed_range {

@@ -20,12 +20,14 @@
 //! with `--from-run` ([`super::multi_orbit_from_run`]); [`DfStartPath`] says which.
 //!
 //! On Conner's section with the flap (±2.12°) and a pitch (±0.5° or ±4°) freeplay the
-//! first harmonic is not in Newton's basin: its signature is the exact orbit's, but its
-//! pitch amplitude is 10–14 % off (near the closed-gap flutter speed, where `dU/dA → 0`),
-//! and Newton's first full step makes a short segment's duration negative (a Newton with
-//! its step halved until the residual falls, tried, stalls near the guess's residual). There the time response
-//! from the harmonic's start state is taken, and lands on the orbit `--from-run` finds at
-//! that speed (`multi_df_tests.rs`).
+//! first harmonic is not in Newton's basin: with ±0.5° (A_β/s 10 … 11) its signature is
+//! the exact orbit's but its pitch amplitude 10–14 % too large (near the closed-gap
+//! flutter speed, where `dU/dA → 0`); with ±4° (A_β/s 5, 6.9) the exact orbits at the DF
+//! speeds differ more (flap amplitudes 40 … 50 % larger). Newton's first full step makes a
+//! short segment's duration negative (a Newton with its step halved until the residual
+//! falls, tried while writing this, stalls at the guess's residual). There the time
+//! response from the harmonic's start state is taken: with ±0.5° it lands on the orbit
+//! `--from-run` finds at that speed (`multi_df_tests.rs`).
 
 use freeplay_ode::Region;
 use nalgebra::DVector;
@@ -36,14 +38,18 @@ use super::multi_orbit::{
     correct_multi, multi_system_at, output_count, output_row, MultiOrbit, MultiSegment,
 };
 use super::multi_start::{cut, from_maximum_multi};
-use super::start::{df_lco_with, equivalent_mode, settle_from, DfLco};
+use super::start::{
+    check_df_ratio, df_lco_with, equivalent_mode, settle_from, with_df_stability, DfLco,
+};
 use super::ContinuationError;
 use crate::aero::RationalApproximation;
-use crate::flutter::{multi_lco_at, AeroTable, LcoOptions, MultiLcoOptions, MultiStop};
+use crate::error::ModelError;
+use crate::flutter::{
+    multi_lco_at, AeroTable, LcoOptions, MultiLcoOptions, MultiLcoPoint, MultiStop,
+};
 use crate::response::ResponseOptions;
 use crate::simulate::{simulate, SimulationOptions, Stop};
 use crate::statespace::StateSpace;
-use crate::error::ModelError;
 use crate::Airfoil;
 
 /// How a describing-function start with several nonlinearities reached its orbit.
@@ -86,12 +92,7 @@ pub fn multi_df_lco_with(
     amplitude_ratio: f64,
     table: &AeroTable,
 ) -> Result<DfLco, ContinuationError> {
-    if !(amplitude_ratio.is_finite() && amplitude_ratio > 1.0) {
-        return Err(ContinuationError::Option {
-            field: "from_df",
-            problem: format!("A/s must be a finite number > 1, got {amplitude_ratio}"),
-        });
-    }
+    check_df_ratio(amplitude_ratio)?;
     if airfoil.spec.nonlinearity_list().len() != 2 {
         return Err(ContinuationError::Option {
             field: "nonlinearities",
@@ -115,34 +116,28 @@ pub fn multi_df_lco_with(
             other => other.into(),
         })
     };
-    let delta = 1e-3 * (amplitude_ratio - 1.0).min(1.0);
-    let side = |a: f64| at(a).map(|p| p.flutter.map_or(f64::INFINITY, |f| f.speed));
-    // Three fixed points in parallel, each a pure function of its amplitude (as
-    // `df_lco_with`).
-    let (centre, (plus, minus)) = rayon::join(
-        || at(amplitude_ratio),
-        || {
-            rayon::join(
-                || side(amplitude_ratio + delta),
-                || side(amplitude_ratio - delta),
-            )
+    let speed = |p: &MultiLcoPoint| p.flutter.map(|f| f.speed);
+    let ((centre, flutter), stable) = with_df_stability(
+        amplitude_ratio,
+        at,
+        speed,
+        |centre| match (centre.stop, centre.flutter) {
+            (MultiStop::Converged, Some(f)) => Ok((centre, f)),
+            (stop, _) => {
+                let why = match stop {
+                    MultiStop::NoFlutter => {
+                        "the equivalent linear system does not flutter in the V-g range"
+                    }
+                    MultiStop::SingularStiffness => "the equivalent stiffness is singular",
+                    MultiStop::NotConverged => "the fixed point did not converge",
+                    MultiStop::Converged => "no flutter point",
+                };
+                Err(ContinuationError::NoOrbit(format!(
+                    "the multi-input describing function has no LCO at A/s = {amplitude_ratio}: {why}"
+                )))
+            }
         },
-    );
-    let centre = centre?;
-    let flutter = match (centre.stop, centre.flutter) {
-        (MultiStop::Converged, Some(f)) => f,
-        (stop, _) => {
-            let why = match stop {
-                MultiStop::NoFlutter => "the equivalent linear system does not flutter in the V-g range",
-                MultiStop::SingularStiffness => "the equivalent stiffness is singular",
-                MultiStop::NotConverged => "the fixed point did not converge",
-                MultiStop::Converged => "no flutter point",
-            };
-            return Err(ContinuationError::NoOrbit(format!(
-                "the multi-input describing function has no LCO at A/s = {amplitude_ratio}: {why}"
-            )));
-        }
-    };
+    )?;
     let classified = airfoil.spec.classified_index();
     let other = centre
         .dofs
@@ -150,12 +145,11 @@ pub fn multi_df_lco_with(
         .enumerate()
         .find(|(i, _)| *i != classified)
         .map(|(_, d)| *d);
-    let slope = plus? - minus?;
     Ok(DfLco {
         amplitude_ratio,
         velocity: flutter.speed,
         frequency_hz: flutter.frequency_hz,
-        stable: slope > 0.0,
+        stable,
         other,
     })
 }
@@ -189,7 +183,9 @@ pub fn multi_orbit_from_df(
     record.output_interval = options.duration;
     let run = simulate(&ss, &guess.starts[0], &record)?;
     if run.stop != Stop::End {
-        return Err(no_orbit("the response from its start state diverges".into()));
+        return Err(no_orbit(
+            "the response from its start state diverges".into(),
+        ));
     }
     let orbit = settle_from(
         &ss,
@@ -200,7 +196,9 @@ pub fn multi_orbit_from_df(
     )
     .map_err(|e| match e {
         ContinuationError::NoOrbit(why) | ContinuationError::Option { problem: why, .. } => {
-            no_orbit(format!("the response from its start state gives no orbit ({why})"))
+            no_orbit(format!(
+                "the response from its start state gives no orbit ({why})"
+            ))
         }
         ContinuationError::NotConverged { .. } => no_orbit(format!(
             "the orbit the response from its start state reaches does not correct ({e})"
@@ -212,7 +210,10 @@ pub fn multi_orbit_from_df(
 
 /// The first-harmonic orbit of the multi-input DF LCO `df` on `ss` (see the
 /// [module docs](self)).
-pub(super) fn multi_harmonic_guess(ss: &StateSpace, df: &DfLco) -> Result<MultiOrbit, ContinuationError> {
+pub(super) fn multi_harmonic_guess(
+    ss: &StateSpace,
+    df: &DfLco,
+) -> Result<MultiOrbit, ContinuationError> {
     let m = output_count(ss);
     let gap = vec![Region::Gap; m];
     let (a_gap, _) = ss.product_field(&gap);

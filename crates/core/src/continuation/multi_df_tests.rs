@@ -53,9 +53,14 @@ fn the_df_start_with_two_nonlinearities_is_the_run_start() {
     let x0 = &orbit.starts[0];
     let closure = (&verner(&ss, x0, orbit.period()) - x0).amax() / x0.amax();
     let rfa = airfoil.rfa_at(df.velocity).unwrap();
-    let run =
-        multi_orbit_from_run(&airfoil, &rfa, df.velocity, 2.0, &ResponseOptions::default())
-            .unwrap();
+    let run = multi_orbit_from_run(
+        &airfoil,
+        &rfa,
+        df.velocity,
+        2.0,
+        &ResponseOptions::default(),
+    )
+    .unwrap();
     let (from_df, a_df) = summarize_multi(&ss, &orbit).unwrap();
     let (from_run, a_run) = summarize_multi(&ss, &run).unwrap();
     let start = (&run.starts[0] - x0).amax() / x0.amax();

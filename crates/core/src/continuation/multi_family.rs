@@ -2,7 +2,8 @@
 //! settled time response, with every output's amplitudes.
 
 use super::{
-    follow_multi, multi_orbit_from_df, multi_orbit_from_run, ContinuationError, ContinuationOptions, Family, Start,
+    follow_multi, multi_orbit_from_df, multi_orbit_from_run, ContinuationError,
+    ContinuationOptions, Family, Start,
 };
 use crate::aero::RationalApproximation;
 use crate::response::ResponseOptions;

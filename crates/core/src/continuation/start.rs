@@ -278,12 +278,7 @@ pub fn df_lco_with(
     amplitude_ratio: f64,
     table: &AeroTable,
 ) -> Result<DfLco, ContinuationError> {
-    if !(amplitude_ratio.is_finite() && amplitude_ratio > 1.0) {
-        return Err(ContinuationError::Option {
-            field: "from_df",
-            problem: format!("A/s must be a finite number > 1, got {amplitude_ratio}"),
-        });
-    }
+    check_df_ratio(amplitude_ratio)?;
     table.prepare(airfoil)?;
     let options = LcoOptions {
         refine_minimum: false,
@@ -292,10 +287,53 @@ pub fn df_lco_with(
     let at = |a: f64| -> Result<Option<FlutterPoint>, ContinuationError> {
         Ok(lco_at(airfoil, table, a, &options)?.flutter)
     };
+    let (centre, stable) = with_df_stability(
+        amplitude_ratio,
+        at,
+        |f| f.map(|f| f.speed),
+        |c| {
+            c.ok_or_else(|| {
+            ContinuationError::NoOrbit(format!(
+                "the describing function has no LCO at A/s = {amplitude_ratio} (no flutter of the equivalent linear model in the V-g range)"
+            ))
+        })
+        },
+    )?;
+    Ok(DfLco {
+        amplitude_ratio,
+        velocity: centre.speed,
+        frequency_hz: centre.frequency_hz,
+        stable,
+        other: None,
+    })
+}
+
+/// `amplitude_ratio` checked as a describing-function start's A/s: finite and > 1.
+pub(super) fn check_df_ratio(amplitude_ratio: f64) -> Result<(), ContinuationError> {
+    if amplitude_ratio.is_finite() && amplitude_ratio > 1.0 {
+        Ok(())
+    } else {
+        Err(ContinuationError::Option {
+            field: "from_df",
+            problem: format!("A/s must be a finite number > 1, got {amplitude_ratio}"),
+        })
+    }
+}
+
+/// A describing-function LCO `at(A/s)` at `amplitude_ratio` made into its start by
+/// `centre_of`, and its DF stability: `dU/dA > 0` by central differences at
+/// A/s ± 0.1 % (of `A/s − 1` when that is below 1), `speed` the LCO speed of a side
+/// (`None`: an infinite speed, no LCO there).
+pub(super) fn with_df_stability<P: Send, Q>(
+    amplitude_ratio: f64,
+    at: impl Fn(f64) -> Result<P, ContinuationError> + Sync,
+    speed: impl Fn(&P) -> Option<f64> + Sync,
+    centre_of: impl FnOnce(P) -> Result<Q, ContinuationError>,
+) -> Result<(Q, bool), ContinuationError> {
     let delta = 1e-3 * (amplitude_ratio - 1.0).min(1.0);
-    let side = |a: f64| at(a).map(|f| f.map_or(f64::INFINITY, |f| f.speed));
-    // The three V-g analyses in parallel (rayon): each a pure function of its amplitude
-    // and the table's Q(k), the same bits on any thread count; errors in the order the
+    let side = |a: f64| at(a).map(|p| speed(&p).unwrap_or(f64::INFINITY));
+    // The three analyses in parallel (rayon): each a pure function of its amplitude and
+    // the table's Q(k), the same bits on any thread count; errors in the order the
     // sequential code met them.
     let (centre, (plus, minus)) = rayon::join(
         || at(amplitude_ratio),
@@ -306,19 +344,9 @@ pub fn df_lco_with(
             )
         },
     );
-    let centre = centre?.ok_or_else(|| {
-        ContinuationError::NoOrbit(format!(
-            "the describing function has no LCO at A/s = {amplitude_ratio} (no flutter of the equivalent linear model in the V-g range)"
-        ))
-    })?;
+    let centre = centre_of(centre?)?;
     let slope = plus? - minus?;
-    Ok(DfLco {
-        amplitude_ratio,
-        velocity: centre.speed,
-        frequency_hz: centre.frequency_hz,
-        stable: slope > 0.0,
-        other: None,
-    })
+    Ok((centre, slope > 0.0))
 }
 
 /// The exact periodic orbit near the describing-function LCO `df`, unstable ones included
