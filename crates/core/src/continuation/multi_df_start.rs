@@ -23,11 +23,14 @@
 //! first harmonic is not in Newton's basin: with ±0.5° (A_β/s 10 … 11) its signature is
 //! the exact orbit's but its pitch amplitude 10–14 % too large (near the closed-gap
 //! flutter speed, where `dU/dA → 0`); with ±4° (A_β/s 5, 6.9) the exact orbits at the DF
-//! speeds differ more (flap amplitudes 40 … 50 % larger). Newton's first full step makes a
-//! short segment's duration negative (a Newton with its step halved until the residual
-//! falls, tried while writing this, stalls at the guess's residual). There the time
-//! response from the harmonic's start state is taken: with ±0.5° it lands on the orbit
-//! `--from-run` finds at that speed (`multi_df_tests.rs`).
+//! speeds differ more (flap amplitudes 40 … 50 % larger). At A_β/s = 10.4 the harmonic's
+//! start state has the displacements to 25 % but not the phase: at the flap's maximum the
+//! pitch still rises in the exact orbit (α̇ = +5.6 rad/s) and already falls in the
+//! harmonic (−7.1 rad/s), the segments around it 0.046/0.024 s against 0.036/0.039 s.
+//! Newton's first full step makes a short segment's duration negative (a Newton with its
+//! step halved until the residual falls, tried while writing this, stalls at the guess's
+//! residual). There the time response from the harmonic's start state is taken: with
+//! ±0.5° it lands on the orbit `--from-run` finds at that speed (`multi_df_tests.rs`).
 
 use freeplay_ode::Region;
 use nalgebra::DVector;
@@ -210,10 +213,7 @@ pub fn multi_orbit_from_df(
 
 /// The first-harmonic orbit of the multi-input DF LCO `df` on `ss` (see the
 /// [module docs](self)).
-pub(super) fn multi_harmonic_guess(
-    ss: &StateSpace,
-    df: &DfLco,
-) -> Result<MultiOrbit, ContinuationError> {
+fn multi_harmonic_guess(ss: &StateSpace, df: &DfLco) -> Result<MultiOrbit, ContinuationError> {
     let m = output_count(ss);
     let gap = vec![Region::Gap; m];
     let (a_gap, _) = ss.product_field(&gap);
