@@ -82,3 +82,25 @@ def test_two_nonlinearities_equal_the_cli(cli, tmp_path):
     assert len(report["points"]) == 13
     assert all(len(p["signature"].split()[0]) == 2 for p in report["points"])
     assert branches.num_rows == len(report["points"])
+
+
+@pytest.mark.parametrize("ratio, path", [(10.4, "time_response"), (20.0, "first_harmonic")])
+def test_two_nonlinearities_from_df_equal_the_cli(cli, tmp_path, ratio, path):
+    # Conner's section with the flap (+-2.12 deg, classified) and a pitch (+-0.5 deg)
+    # freeplay from the multi-input describing function (the core multi_df_tests' model):
+    # at A_beta/s = 10.4 the start goes through the time response from the first
+    # harmonic's start state, at 20 Newton corrects the first harmonic itself (`df_start`).
+    # The report equals `freeplay continue --from-df A --json` of the same model file.
+    import json
+    d = json.loads((MODELS / "conner-1997.json").read_text())
+    d["nonlinearities"] = [{"dof": "flap", "gap_deg": 2.12}, {"dof": "pitch", "gap_deg": 0.5}]
+    model = tmp_path / "conner-flap-pitch-05.json"
+    model.write_text(json.dumps(d))
+    report, branches = freeplay.Model.load(model).continue_lco(from_df=ratio, max_points=3)
+    want = cli("continue", model, "--from-df", str(ratio), "--max-points", "3", "--json")
+    assert_same(report, want)
+    assert report["df_start"] == path
+    assert report["start"]["from_df"]["amplitude_ratio"] == ratio
+    assert report["start"]["from_df"]["other"]["dof"] == "pitch"
+    assert all(len(p["signature"].split()[0]) == 2 for p in report["points"])
+    assert branches.num_rows == len(report["points"])

@@ -19,18 +19,18 @@
 //! from the harmonic's start state for one record and the orbit it settles on taken as
 //! with `--from-run` ([`super::multi_orbit_from_run`]); [`DfStartPath`] says which.
 //!
-//! On Conner's section with the flap (±2.12°) and a pitch (±0.5° or ±4°) freeplay the
-//! first harmonic is not in Newton's basin: with ±0.5° (A_β/s 10 … 11) its signature is
-//! the exact orbit's but its pitch amplitude 10–14 % too large (near the closed-gap
-//! flutter speed, where `dU/dA → 0`); with ±4° (A_β/s 5, 6.9) the exact orbits at the DF
-//! speeds differ more (flap amplitudes 40 … 50 % larger). At A_β/s = 10.4 the harmonic's
-//! start state has the displacements to 25 % but not the phase: at the flap's maximum the
-//! pitch still rises in the exact orbit (α̇ = +5.6 rad/s) and already falls in the
-//! harmonic (−7.1 rad/s), the segments around it 0.046/0.024 s against 0.036/0.039 s.
-//! Newton's first full step makes a short segment's duration negative (a Newton with its
-//! step halved until the residual falls, tried while writing this, stalls at the guess's
-//! residual). There the time response from the harmonic's start state is taken: with
-//! ±0.5° it lands on the orbit `--from-run` finds at that speed (`multi_df_tests.rs`).
+//! On Conner's section with the flap (±2.12°) and a ±0.5° pitch freeplay both paths are
+//! taken (`multi_df_tests.rs`): at A_β/s = 20 (23.6594 m/s) Newton corrects the first
+//! harmonic itself, and at A_β/s = 10.4 (23.5045 m/s) the harmonic is not in Newton's
+//! basin: its signature is the exact orbit's but its pitch amplitude 14 % too large (near
+//! the closed-gap flutter speed, where `dU/dA → 0`), and at the flap's maximum the pitch
+//! still rises in the exact orbit (α̇ = +5.6 rad/s) and already falls in the harmonic
+//! (−7.1 rad/s), the segments around it 0.046/0.024 s against 0.036/0.039 s; Newton's first
+//! full step makes a short segment's duration negative (a Newton with its step halved until
+//! the residual falls, tried while writing this, stalls at the guess's residual). There the
+//! time response from the harmonic's start state is taken. Both land on the orbit
+//! `--from-run` finds at the DF speed. With a ±4° pitch freeplay the first harmonic is
+//! corrected at A_β/s = 20 and not at 3, 6 or 10.4 (the time response is).
 
 use freeplay_ode::Region;
 use nalgebra::DVector;

@@ -23,10 +23,10 @@ fn conner_flap_pitch() -> Airfoil {
     Airfoil::new(&ModelSpec::from_json(&text).unwrap()).unwrap()
 }
 
-/// The DF LCO at A_β/s = 10.4, the orbit its start reaches, the path, and the system.
-fn df_start_orbit(airfoil: &Airfoil) -> (DfLco, MultiOrbit, DfStartPath, StateSpace) {
+/// The DF LCO at A_β/s = `ratio`, the orbit its start reaches, the path, and the system.
+fn df_start_orbit(airfoil: &Airfoil, ratio: f64) -> (DfLco, MultiOrbit, DfStartPath, StateSpace) {
     let table = AeroTable::with_evaluation(QEvaluation::Interpolated);
-    let df = df_start(airfoil, 10.4, &table).unwrap();
+    let df = df_start(airfoil, ratio, &table).unwrap();
     let rfa = airfoil.rfa_at(df.velocity).unwrap();
     let (orbit, path) = multi_orbit_from_df(airfoil, &rfa, &df).unwrap();
     let ss = multi_system_at(airfoil, &rfa, df.velocity).unwrap();
@@ -37,19 +37,27 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// (1) and (2). The start orbit closes under Verner (rtol 1e-12) over its period: measured
-/// 1.6e-12 of the state's size (Verner's own error over one period, as the run start's
-/// 9.9e-13 in `multi_tests.rs`), bound 1e-11 (6×). It is the orbit `--from-run` corrects
-/// from the response at the same speed from β₀/s = 2 (signature `UU UG UL GL LL LG LU GU`,
-/// stable): start states 2.1e-13 of the state's size apart, period 1.7e-16, max|β|/s
-/// 2.7e-14 and max|α|/s 4.1e-14 relative (round-off: both are Newton's solution from two
-/// time responses that settle on the one attractor); bounds 2e-12, 1e-15, 3e-13, 4e-13
-/// (6–11×). On this section the first harmonic is not in Newton's basin, so the start
-/// goes through the time response from the harmonic's start state (`time_response`).
-#[test]
-fn the_df_start_with_two_nonlinearities_is_the_run_start() {
+/// The DF start at A_β/s = `ratio` against the orbit `--from-run` corrects from the
+/// response at the DF speed from β₀/s = 2.
+struct AgainstRun {
+    path: DfStartPath,
+    signature: String,
+    /// Both orbits stable.
+    stable: bool,
+    /// The start state's closure under Verner (rtol 1e-12) over the period, relative to the
+    /// state's size.
+    closure: f64,
+    /// The start states' difference relative to the state's size; the periods', max|β|/s's
+    /// and max|α|/s's relative differences.
+    start: f64,
+    period: f64,
+    flap: f64,
+    pitch: f64,
+}
+
+fn against_run(ratio: f64) -> AgainstRun {
     let airfoil = conner_flap_pitch();
-    let (df, orbit, path, ss) = df_start_orbit(&airfoil);
+    let (df, orbit, path, ss) = df_start_orbit(&airfoil, ratio);
     let x0 = &orbit.starts[0];
     let closure = (&verner(&ss, x0, orbit.period()) - x0).amax() / x0.amax();
     let rfa = airfoil.rfa_at(df.velocity).unwrap();
@@ -63,24 +71,67 @@ fn the_df_start_with_two_nonlinearities_is_the_run_start() {
     .unwrap();
     let (from_df, a_df) = summarize_multi(&ss, &orbit).unwrap();
     let (from_run, a_run) = summarize_multi(&ss, &run).unwrap();
-    let start = (&run.starts[0] - x0).amax() / x0.amax();
-    let period = rel(from_df.period, from_run.period);
-    let flap = rel(a_df.0[0].ratio, a_run.0[0].ratio);
-    let pitch = rel(a_df.0[1].ratio, a_run.0[1].ratio);
+    let found = AgainstRun {
+        path,
+        stable: from_df.stable && from_run.stable,
+        closure,
+        start: (&run.starts[0] - x0).amax() / x0.amax(),
+        period: rel(from_df.period, from_run.period),
+        flap: rel(a_df.0[0].ratio, a_run.0[0].ratio),
+        pitch: rel(a_df.0[1].ratio, a_run.0[1].ratio),
+        signature: from_df.signature.clone(),
+    };
     eprintln!(
-        "DF start {path:?} at {} m/s: {} T {:.12e} stable {} |β|/s {} |α|/s {}; closure {closure:.2e}; \
-         against the run start: start {start:.2e} period {period:.2e} flap {flap:.2e} pitch {pitch:.2e}",
-        df.velocity, from_df.signature, from_df.period, from_df.stable, a_df.0[0].ratio, a_df.0[1].ratio
+        "DF start A/s {ratio} {path:?} at {} m/s: {} T {:.12e} stable {} |β|/s {} |α|/s {}; closure {:.2e}; \
+         against the run start ({}): start {:.2e} period {:.2e} flap {:.2e} pitch {:.2e}",
+        df.velocity, from_df.signature, from_df.period, from_df.stable, a_df.0[0].ratio, a_df.0[1].ratio,
+        found.closure, from_run.signature, found.start, found.period, found.flap, found.pitch
     );
-    assert_eq!(path, DfStartPath::TimeResponse);
-    assert!(closure < 1e-11, "{closure:e}");
     assert_eq!(from_df.signature, from_run.signature);
-    assert_eq!(from_df.signature, "UU UG UL GL LL LG LU GU");
-    assert!(from_df.stable && from_run.stable);
-    assert!(start < 2e-12, "{start:e}");
-    assert!(period < 1e-15, "{period:e}");
-    assert!(flap < 3e-13, "{flap:e}");
-    assert!(pitch < 4e-13, "{pitch:e}");
+    found
+}
+
+/// (1) and (2). The start orbit closes under Verner (rtol 1e-12) over its period: measured
+/// 1.6e-12 of the state's size (Verner's own error over one period, as the run start's
+/// 9.9e-13 in `multi_tests.rs`), bound 1e-11 (6×). It is the orbit `--from-run` corrects
+/// from the response at the same speed from β₀/s = 2 (signature `UU UG UL GL LL LG LU GU`,
+/// stable): start states 2.1e-13 of the state's size apart, period 1.7e-16, max|β|/s
+/// 2.7e-14 and max|α|/s 4.1e-14 relative (round-off: both are Newton's solution from two
+/// time responses that settle on the one attractor); bounds 2e-12, 1e-15, 3e-13, 4e-13
+/// (6–11×). At A_β/s = 10.4 the first harmonic is not in Newton's basin, so the start
+/// goes through the time response from the harmonic's start state (`time_response`).
+#[test]
+fn the_df_start_with_two_nonlinearities_is_the_run_start() {
+    let found = against_run(10.4);
+    assert_eq!(found.path, DfStartPath::TimeResponse);
+    assert_eq!(found.signature, "UU UG UL GL LL LG LU GU");
+    assert!(found.stable);
+    assert!(found.closure < 1e-11, "{:e}", found.closure);
+    assert!(found.start < 2e-12, "{:e}", found.start);
+    assert!(found.period < 1e-15, "{:e}", found.period);
+    assert!(found.flap < 3e-13, "{:e}", found.flap);
+    assert!(found.pitch < 4e-13, "{:e}", found.pitch);
+}
+
+/// (1') The first-harmonic path: at A_β/s = 20 (23.6594 m/s, the pitch's DF ratio 213,
+/// closer to the closed-gap flutter speed, where the orbit is nearer to harmonic) Newton
+/// corrects the DF's first harmonic itself (`first_harmonic`), and the orbit is the one
+/// `--from-run` corrects at that speed from β₀/s = 2 (signature `UU UG UL GL LL LG LU GU`,
+/// stable; max|β|/s 16.12, max|α|/s 165.6). Measured: closure 1.5e-12 of the state's size
+/// (bound 1e-11, 7×); start states 5.4e-14 of the state's size apart, period 8.4e-16,
+/// max|β|/s 4.2e-14 and max|α|/s 6.2e-14 relative (round-off: one orbit, Newton's solution
+/// from the harmonic and from a settled response); bounds 5e-13, 5e-15, 3e-13, 5e-13 (6–9×).
+#[test]
+fn the_first_harmonic_df_start_is_the_run_start() {
+    let found = against_run(20.0);
+    assert_eq!(found.path, DfStartPath::FirstHarmonic);
+    assert_eq!(found.signature, "UU UG UL GL LL LG LU GU");
+    assert!(found.stable);
+    assert!(found.closure < 1e-11, "{:e}", found.closure);
+    assert!(found.start < 5e-13, "{:e}", found.start);
+    assert!(found.period < 5e-15, "{:e}", found.period);
+    assert!(found.flap < 3e-13, "{:e}", found.flap);
+    assert!(found.pitch < 5e-13, "{:e}", found.pitch);
 }
 
 /// (3) The DF's prediction against the exact orbit it starts (second method here,
@@ -94,7 +145,7 @@ fn the_df_start_with_two_nonlinearities_is_the_run_start() {
 #[test]
 fn the_multi_input_df_predicts_the_orbit_it_starts() {
     let airfoil = conner_flap_pitch();
-    let (df, orbit, _, ss) = df_start_orbit(&airfoil);
+    let (df, orbit, _, ss) = df_start_orbit(&airfoil, 10.4);
     let (summary, amplitudes) = summarize_multi(&ss, &orbit).unwrap();
     let other = df.other.unwrap();
     let flap = rel(df.amplitude_ratio, amplitudes.0[0].ratio);

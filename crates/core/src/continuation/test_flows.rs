@@ -3,17 +3,21 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::simulate::{simulate, Integrator, SimulationOptions};
+use crate::simulate::{simulate, Integrator, SimulationOptions, Stop};
 use crate::statespace::StateSpace;
 
-/// Integrate `x0` over `duration` with Verner at rtol 1e-12.
+/// Integrate `x0` over `duration` with Verner at rtol 1e-12. The divergence bound is
+/// 1e3 × the state's size (at least 1 rad), and the run must reach `duration`: a run stopped
+/// at its bound would return a state short of `duration` (a closure of 0 at t = 0).
 pub(super) fn verner(ss: &StateSpace, x0: &DVector<f64>, duration: f64) -> DVector<f64> {
-    let mut o = SimulationOptions::new(duration, 1.0).unwrap();
+    let mut o = SimulationOptions::new(duration, 1e3 * x0.amax().max(1.0)).unwrap();
     o.integrator = Integrator::Verner;
     o.rtol = 1e-12;
     o.atol_ratio = 1e-14;
     o.output_interval = duration / 4.0;
-    simulate(ss, x0, &o).unwrap().final_state
+    let run = simulate(ss, x0, &o).unwrap();
+    assert_eq!(run.stop, Stop::End, "the Verner reference stopped early");
+    run.final_state
 }
 
 /// The monodromy over `period` from `x0` by central differences of [`verner`], each state
