@@ -177,13 +177,15 @@ fn continue_with_two_nonlinearities_goes_through_a_grazing() {
 }
 
 /// `--from-df` with two nonlinearities (Conner's section with the flap and a ±0.5° pitch
-/// freeplay, A_β/s = 10.4): the start is the multi-input DF's LCO (`start.from_df` with the
-/// pitch's ratio and gain in `other`, 23.5045 m/s), reached through the time response from
-/// its first harmonic's start state (`df_start`: `time_response`, the core test
-/// `the_df_start_with_two_nonlinearities_is_the_run_start`), and its point 0 is the orbit
+/// freeplay): the start is the multi-input DF's LCO (`start.from_df` with the pitch's ratio
+/// and gain in `other`), at A_β/s = 10.4 (23.5045 m/s) reached through the time response
+/// from its first harmonic's start state (`df_start`: `time_response`), at A_β/s = 20
+/// (23.6594 m/s) by Newton on the first harmonic itself (`first_harmonic`; the core tests
+/// `the_df_start_with_two_nonlinearities_is_the_run_start`,
+/// `the_first_harmonic_df_start_is_the_run_start`), and its point 0 is the orbit
 /// `--from-run` corrects at that speed: period and max|β|/s, max|α|/s equal to 1e-12
-/// relative (measured 0 to 4e-14 in the core test; the bound 25× that, two processes of the
-/// same code); stable, signature `UU UG UL GL LL LG LU GU`.
+/// relative (measured 0 to 6e-14 in the core tests; the bound ≥ 16× that, two processes of
+/// the same code); stable, signature `UU UG UL GL LL LG LU GU`.
 #[test]
 fn continue_from_df_with_two_nonlinearities() {
     let model = with_second(
@@ -191,57 +193,62 @@ fn continue_from_df_with_two_nonlinearities() {
         r#"{ "dof": "pitch", "gap_deg": 0.5 }"#,
     );
     let m = model.to_str().unwrap();
-    let df = run_json(&[
-        "continue",
-        m,
-        "--from-df",
-        "10.4",
-        "--max-points",
-        "1",
-        "--json",
-    ]);
-    assert_eq!(df["df_start"], "time_response", "{df}");
-    let start = &df["start"]["from_df"];
-    assert_eq!(start["amplitude_ratio"], 10.4);
-    assert_eq!(start["other"]["dof"], "pitch");
-    assert!(start["other"]["amplitude_ratio"].as_f64().unwrap() > 1.0);
-    let u = start["velocity"].as_f64().unwrap();
-    assert!((u - 23.5045).abs() < 1e-4, "{u}");
-    let from_run = run_json(&[
-        "continue",
-        m,
-        "--from-run",
-        &format!("{u},2"),
-        "--max-points",
-        "1",
-        "--json",
-    ]);
-    assert!(from_run.get("df_start").is_none());
-    let point0 = |v: &serde_json::Value| {
-        v["points"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|p| p["point"] == 0)
-            .unwrap()
-            .clone()
-    };
-    let (a, b) = (point0(&df), point0(&from_run));
-    assert_eq!(a["velocity"].as_f64().unwrap(), u);
-    assert_eq!(a["signature"], "UU UG UL GL LL LG LU GU");
-    assert_eq!(a["signature"], b["signature"]);
-    assert_eq!(a["stable"], true);
-    let rel = |x: &serde_json::Value, y: &serde_json::Value| {
-        let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
-        (x - y).abs() / y.abs()
-    };
-    assert!(rel(&a["period"], &b["period"]) < 1e-12, "{a} {b}");
-    for dof in ["flap", "pitch"] {
-        let (x, y) = (
-            &a["amplitudes"][dof]["ratio"],
-            &b["amplitudes"][dof]["ratio"],
-        );
-        assert!(rel(x, y) < 1e-12, "{dof}: {x} {y}");
+    for (ratio, path, speed) in [
+        ("10.4", "time_response", 23.5045),
+        ("20", "first_harmonic", 23.6594),
+    ] {
+        let df = run_json(&[
+            "continue",
+            m,
+            "--from-df",
+            ratio,
+            "--max-points",
+            "1",
+            "--json",
+        ]);
+        assert_eq!(df["df_start"], path, "{df}");
+        let start = &df["start"]["from_df"];
+        assert_eq!(start["amplitude_ratio"].as_f64(), ratio.parse().ok());
+        assert_eq!(start["other"]["dof"], "pitch");
+        assert!(start["other"]["amplitude_ratio"].as_f64().unwrap() > 1.0);
+        let u = start["velocity"].as_f64().unwrap();
+        assert!((u - speed).abs() < 1e-4, "{u}");
+        let from_run = run_json(&[
+            "continue",
+            m,
+            "--from-run",
+            &format!("{u},2"),
+            "--max-points",
+            "1",
+            "--json",
+        ]);
+        assert!(from_run.get("df_start").is_none());
+        let point0 = |v: &serde_json::Value| {
+            v["points"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|p| p["point"] == 0)
+                .unwrap()
+                .clone()
+        };
+        let (a, b) = (point0(&df), point0(&from_run));
+        assert_eq!(a["velocity"].as_f64().unwrap(), u);
+        assert_eq!(a["signature"], "UU UG UL GL LL LG LU GU");
+        assert_eq!(a["signature"], b["signature"]);
+        assert_eq!(a["stable"], true);
+        let rel = |x: &serde_json::Value, y: &serde_json::Value| {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            (x - y).abs() / y.abs()
+        };
+        assert!(rel(&a["period"], &b["period"]) < 1e-12, "{a} {b}");
+        for dof in ["flap", "pitch"] {
+            let (x, y) = (
+                &a["amplitudes"][dof]["ratio"],
+                &b["amplitudes"][dof]["ratio"],
+            );
+            assert!(rel(x, y) < 1e-12, "{ratio} {dof}: {x} {y}");
+        }
     }
     let table = run(&["continue", m, "--from-df", "10.4", "--max-points", "1"]);
     assert!(table.status.success());
