@@ -55,6 +55,24 @@ struct AgainstRun {
     pitch: f64,
 }
 
+impl AgainstRun {
+    /// The path is `path`, both orbits `UU UG UL GL LL LG LU GU` and stable, and the
+    /// closure, start, period, flap and pitch differences below `bounds`, in that order.
+    fn assert_within(&self, path: DfStartPath, bounds: [f64; 5]) {
+        assert_eq!(self.path, path);
+        assert_eq!(self.signature, "UU UG UL GL LL LG LU GU");
+        assert!(self.stable);
+        let found = [self.closure, self.start, self.period, self.flap, self.pitch];
+        for ((name, x), bound) in ["closure", "start", "period", "flap", "pitch"]
+            .iter()
+            .zip(found)
+            .zip(bounds)
+        {
+            assert!(x < bound, "{name}: {x:e} (bound {bound:e})");
+        }
+    }
+}
+
 fn against_run(ratio: f64) -> AgainstRun {
     let airfoil = conner_flap_pitch();
     let (df, orbit, path, ss) = df_start_orbit(&airfoil, ratio);
@@ -102,15 +120,10 @@ fn against_run(ratio: f64) -> AgainstRun {
 /// goes through the time response from the harmonic's start state (`time_response`).
 #[test]
 fn the_df_start_with_two_nonlinearities_is_the_run_start() {
-    let found = against_run(10.4);
-    assert_eq!(found.path, DfStartPath::TimeResponse);
-    assert_eq!(found.signature, "UU UG UL GL LL LG LU GU");
-    assert!(found.stable);
-    assert!(found.closure < 1e-11, "{:e}", found.closure);
-    assert!(found.start < 2e-12, "{:e}", found.start);
-    assert!(found.period < 1e-15, "{:e}", found.period);
-    assert!(found.flap < 3e-13, "{:e}", found.flap);
-    assert!(found.pitch < 4e-13, "{:e}", found.pitch);
+    against_run(10.4).assert_within(
+        DfStartPath::TimeResponse,
+        [1e-11, 2e-12, 1e-15, 3e-13, 4e-13],
+    );
 }
 
 /// (1') The first-harmonic path: at A_β/s = 20 (23.6594 m/s, the pitch's DF ratio 213,
@@ -123,15 +136,10 @@ fn the_df_start_with_two_nonlinearities_is_the_run_start() {
 /// from the harmonic and from a settled response); bounds 5e-13, 5e-15, 3e-13, 5e-13 (6–9×).
 #[test]
 fn the_first_harmonic_df_start_is_the_run_start() {
-    let found = against_run(20.0);
-    assert_eq!(found.path, DfStartPath::FirstHarmonic);
-    assert_eq!(found.signature, "UU UG UL GL LL LG LU GU");
-    assert!(found.stable);
-    assert!(found.closure < 1e-11, "{:e}", found.closure);
-    assert!(found.start < 5e-13, "{:e}", found.start);
-    assert!(found.period < 5e-15, "{:e}", found.period);
-    assert!(found.flap < 3e-13, "{:e}", found.flap);
-    assert!(found.pitch < 5e-13, "{:e}", found.pitch);
+    against_run(20.0).assert_within(
+        DfStartPath::FirstHarmonic,
+        [1e-11, 5e-13, 5e-15, 3e-13, 5e-13],
+    );
 }
 
 /// (3) The DF's prediction against the exact orbit it starts (second method here,
