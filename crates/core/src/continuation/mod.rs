@@ -97,6 +97,8 @@ mod walk;
 #[cfg(test)]
 mod flap_tests;
 #[cfg(test)]
+mod multi_corner_tests;
+#[cfg(test)]
 mod multi_tests;
 #[cfg(test)]
 mod test_flows;

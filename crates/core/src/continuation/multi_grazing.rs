@@ -12,12 +12,15 @@
 //! The second half re-segments an orbit across a contact, as `grazing.rs` does for one
 //! output: an appearing extremum splits its segment at the output's two crossings of the
 //! edge around it ([`split_appearing`]); a vanishing excursion merges with its neighbours
-//! ([`merge_vanishing`]). A corner and the start's contact are not carried through.
+//! ([`merge_vanishing`]). At a corner the segment between the crossing of output `i`
+//! (entering it) and of output `j` (leaving it) is replaced by the one where output `i` is
+//! still in its previous region and output `j` already in its next: beyond the corner `j`
+//! crosses first, then `i` ([`swap_corner`]). The start's contact is not carried through.
 
 use freeplay_ode::Region;
 
 use super::multi_orbit::{
-    output_count, output_dof, output_law, output_row, MultiOrbit, MultiSegment,
+    junction, output_count, output_dof, output_law, output_row, MultiOrbit, MultiSegment,
 };
 use super::multi_summary::{extrema, flow_to};
 use crate::statespace::StateSpace;
@@ -333,4 +336,87 @@ pub(crate) fn split_crossed(
     crossed
         .into_iter()
         .try_fold(orbit.clone(), |o, c| split_appearing(ss, &o, c))
+}
+
+/// `orbit`, a solution of the shooting equations just past the corner at `segment` (the
+/// old signature's "virtual" orbit, the segment's duration `τ_k < 0`), with that segment
+/// replaced by the one of the crossings' other order: segment `k` (regions `r_k`) lies
+/// between the crossing of output `i` (`r_{k−1} → r_k`) and of output `j`
+/// (`r_k → r_{k+1}`, `j ≠ i`); the new segment `k` has output `j` in `r_{k+1}`'s region
+/// and every other output in `r_{k−1}`'s (so output `j` crosses into it, output `i` out of
+/// it). Durations: `τ_{k−1} + τ_k`, `−τ_k`, `τ_{k+1} + τ_k` (the period unchanged: the
+/// virtual orbit reaches output `j`'s edge `|τ_k|` before output `i`'s, and the fields of
+/// all four product regions agree at the corner, so the true orbit does the same to first
+/// order), the starts flowed from `x_{k−1}`: a guess for Newton's method on the new
+/// signature. `None` when the segment is not between crossings of two different outputs,
+/// its duration is not negative or a neighbour would not keep a positive duration.
+pub(crate) fn swap_corner(
+    ss: &StateSpace,
+    orbit: &MultiOrbit,
+    segment: usize,
+) -> Option<MultiOrbit> {
+    let k = segment;
+    if k == 0 || k + 1 >= orbit.segments.len() {
+        return None;
+    }
+    let (before, here, after) = (
+        &orbit.segments[k - 1],
+        &orbit.segments[k],
+        &orbit.segments[k + 1],
+    );
+    let (i, _) = junction(ss, &before.regions, &here.regions)?;
+    let (j, _) = junction(ss, &here.regions, &after.regions)?;
+    let tau = here.duration;
+    if i == j || !(tau < 0.0 && before.duration + tau > 0.0 && after.duration + tau > 0.0) {
+        return None;
+    }
+    let mut regions = before.regions.clone();
+    regions[j] = after.regions[j];
+    let x_k = flow_to(
+        ss,
+        &before.regions,
+        &orbit.starts[k - 1],
+        before.duration + tau,
+    );
+    let x_next = flow_to(ss, &regions, &x_k, -tau);
+    let mut segments = orbit.segments.clone();
+    let mut starts = orbit.starts.clone();
+    segments[k - 1].duration += tau;
+    segments[k] = MultiSegment {
+        regions,
+        duration: -tau,
+    };
+    segments[k + 1].duration += tau;
+    starts[k] = x_k;
+    starts[k + 1] = x_next;
+    Some(MultiOrbit {
+        velocity: orbit.velocity,
+        segments,
+        starts,
+    })
+}
+
+/// `orbit` (a solution just past the corner at `segment`) with every corner whose duration
+/// is negative swapped ([`swap_corner`]): `segment`'s, and any other that passed with it (a
+/// symmetric orbit's two corners at once; a swap keeps the segment count, so the indices
+/// hold). `None` when `segment`'s is not negative or a swap fails.
+pub(crate) fn swap_crossed_corners(
+    ss: &StateSpace,
+    orbit: &MultiOrbit,
+    segment: usize,
+) -> Option<MultiOrbit> {
+    let crossed: Vec<usize> = multi_margins(ss, orbit)
+        .iter()
+        .filter(|m| m.value < 0.0)
+        .filter_map(|m| match m.contact {
+            MultiContact::Corner { segment } => Some(segment),
+            _ => None,
+        })
+        .collect();
+    if !crossed.contains(&segment) {
+        return None;
+    }
+    crossed
+        .into_iter()
+        .try_fold(orbit.clone(), |o, k| swap_corner(ss, &o, k))
 }

@@ -17,7 +17,7 @@ use nalgebra::DVector;
 
 /// Conner's section with the flap freeplay and a second nonlinearity `second` (a JSON
 /// object's fields after `"dof": "pitch"`).
-fn conner_with(second: &str) -> Airfoil {
+pub(super) fn conner_with(second: &str) -> Airfoil {
     let text = model_text("conner-1997").replace(
         r#"[{ "dof": "flap", "gap_deg": 2.12 }]"#,
         &format!(r#"[{{ "dof": "flap", "gap_deg": 2.12 }}, {{ "dof": "pitch", {second} }}]"#),
@@ -26,7 +26,7 @@ fn conner_with(second: &str) -> Airfoil {
 }
 
 /// The start orbit at `u` from β₀/s = 2 on `airfoil` and the system there.
-fn start_at(airfoil: &Airfoil, u: f64) -> (MultiOrbit, StateSpace) {
+pub(super) fn start_at(airfoil: &Airfoil, u: f64) -> (MultiOrbit, StateSpace) {
     let rfa = airfoil.fit_rfa(0.0).unwrap();
     let orbit = multi_orbit_from_run(airfoil, &rfa, u, 2.0, &ResponseOptions::default()).unwrap();
     (orbit, multi_system_at(airfoil, &rfa, u).unwrap())
@@ -90,7 +90,7 @@ fn time_domain(airfoil: &Airfoil, u: f64) -> (f64, f64) {
 }
 
 /// Every point of `b` and its stops and bifurcations, on stderr.
-fn print_points(b: &Branch) {
+pub(super) fn print_points(b: &Branch) {
     eprintln!("stops {:?}; bifurcations {:?}", b.stops, b.bifurcations);
     for p in &b.points {
         eprintln!(
@@ -207,14 +207,19 @@ fn an_inert_second_nonlinearity_changes_nothing() {
 }
 
 /// The branch followed far both ways (8 … 24 m/s, up to 150 points each): every point a
-/// true orbit of its signature, so a direction ends where one is about to stop being one.
-/// Both ways a segment between crossings of the two outputs shrinks to zero (the flap and
-/// the pitch reach their edges at once, a corner): measured at 15.8234 m/s (segment 2,
-/// max|β|/s 7.4136) and 10.8612 m/s (segment 7, 4.2781); each located, the branch's end
-/// points marked `grazing`, the stop naming the corner and the signature. (Before the
-/// guard, the branch went on through both on "virtual" orbits with a negative duration.)
+/// true orbit of its signature. Both ways a segment between crossings of the two outputs
+/// shrinks to zero (the flap and the pitch reach their edges at once, a corner; the orbit
+/// being symmetric, its mirror image with it): located and marked `grazing`, the branch
+/// goes on with that segment swapped for the crossings' other order (the segment count
+/// unchanged, two segments' letters changed). Measured: forward at 15.8234 m/s (segment 2,
+/// max|β|/s 7.4136: `LG` → `GU`) and 17.8011 m/s (segment 1: `GG` → `UU`); backward at
+/// 10.8612 m/s (segment 7, 4.2781: `LU` → `GG`), then a Neimark–Sacker point, a fold and
+/// a third corner at 10.5091 m/s (segment 6: `GU` → `UG`); each direction ends after its
+/// 150 points. (Before corners were carried through, the branch stopped at the first
+/// corner each way, 15.8234 and 10.8612 m/s, with the same points up to there; before the
+/// corner guard, it went on through them on "virtual" orbits with a negative duration.)
 #[test]
-fn the_two_output_branch_stops_where_its_signature_changes() {
+fn the_two_output_branch_goes_through_its_corners() {
     let airfoil = conner_with(r#""gap_deg": 4.0"#);
     let rfa = airfoil.fit_rfa(0.0).unwrap();
     let (orbit, _) = start_at(&airfoil, 15.0);
@@ -225,16 +230,40 @@ fn the_two_output_branch_stops_where_its_signature_changes() {
     };
     let found = follow_multi(&airfoil, &rfa, &orbit, &options).unwrap();
     let b = &found.branch;
-    eprintln!("stops {:?}; bifurcations {:?}", b.stops, b.bifurcations);
-    let ends = [&b.points[b.points.len() - 1], &b.points[0]];
-    for (stop, end) in b.stops.iter().zip(ends) {
-        assert!(stop.contains("at once"), "{stop}");
-        assert!(stop.contains(&end.summary.signature), "{stop}");
-        assert_eq!(end.bifurcation, Some("grazing"));
+    print_points(b);
+    assert_eq!(b.stops, ["forward: 150 points", "backward: 150 points"]);
+    let mut corners = Vec::new();
+    for (i, p) in b.points.iter().enumerate() {
+        if p.bifurcation != Some("grazing") {
+            continue;
+        }
+        // The backward side is listed reversed: past a corner is before it in the list.
+        let past = if p.point > 0 { i + 1 } else { i - 1 };
+        let old: Vec<&str> = p.summary.signature.split(' ').collect();
+        let new: Vec<&str> = b.points[past].summary.signature.split(' ').collect();
+        assert_eq!(old.len(), new.len(), "{} {}", old.join(" "), new.join(" "));
+        let changed: Vec<usize> = (0..old.len()).filter(|&k| old[k] != new[k]).collect();
+        assert_eq!(changed.len(), 2, "{changed:?}");
+        assert_eq!(changed[1], changed[0] + old.len() / 2, "{changed:?}");
+        corners.push((
+            p.summary.velocity,
+            changed[0],
+            old[changed[0]],
+            new[changed[0]],
+        ));
     }
-    let speeds = [ends[0].summary.velocity, ends[1].summary.velocity];
-    assert!((speeds[0] - 15.8234).abs() < 1e-4, "{speeds:?}");
-    assert!((speeds[1] - 10.8612).abs() < 1e-4, "{speeds:?}");
+    eprintln!("corners {corners:?}");
+    let expected = [
+        (10.5091, 6, "GU", "UG"),
+        (10.8612, 7, "LU", "GG"),
+        (15.8234, 2, "LG", "GU"),
+        (17.8011, 1, "GG", "UU"),
+    ];
+    assert_eq!(corners.len(), expected.len(), "{corners:?}");
+    for (c, e) in corners.iter().zip(expected) {
+        assert!((c.0 - e.0).abs() < 1e-4, "{corners:?}");
+        assert_eq!((c.1, c.2, c.3), (e.1, e.2, e.3), "{corners:?}");
+    }
 }
 
 /// (e) Through a grazing: from the 22 m/s response (β₀/s = 2) the branch `UU UG UL GL LL

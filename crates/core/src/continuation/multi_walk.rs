@@ -11,8 +11,8 @@ use super::arclength::{locate, Frame};
 use super::branch::{assemble, Branch};
 use super::course::{both_ways, run, Corrected, Course, Step, Visit};
 use super::multi_grazing::{
-    contact_dof, margin_of, merge_vanishing, multi_margins, split_crossed, MultiContact,
-    MultiMargin,
+    contact_dof, margin_of, merge_vanishing, multi_margins, split_crossed, swap_crossed_corners,
+    MultiContact, MultiMargin,
 };
 use super::multi_orbit::{correct_multi, multi_system_at, MultiOrbit};
 use super::multi_summary::{summarize_multi, Amplitudes};
@@ -169,8 +169,8 @@ impl<'a> Visit<'a, MultiOrbit> for MultiWalk<'a> {
 impl MultiWalk<'_> {
     /// The contact `c` crossed between the last point and the next: located by regula
     /// falsi on its margin along the arclength and recorded as a grazing point. An
-    /// appearing extremum is carried through ([`MultiWalk::past_appearing`]); at a corner
-    /// or the start's contact the direction stops (`Some` reason).
+    /// appearing extremum and a corner are carried through ([`MultiWalk::past_contact`]);
+    /// at the start's contact the direction stops (`Some` reason).
     fn grazing(&mut self, c: MultiMargin) -> Result<Option<String>, ContinuationError> {
         let Some(here) = self
             .margins
@@ -227,7 +227,14 @@ impl MultiWalk<'_> {
                 },
                 Some(t_g),
             ) => {
-                let onward = self.past_appearing((w_g, t_g), sigma, (segment, output, maximum))?;
+                let contact = (segment, output, maximum);
+                let split = |ss: &StateSpace, o: &MultiOrbit| split_crossed(ss, o, contact);
+                let onward = self.past_contact((w_g, t_g), sigma, split)?;
+                Ok((!onward).then(|| format!("{stop}: no orbit of the new signature past it")))
+            }
+            (MultiContact::Corner { segment }, Some(t_g)) => {
+                let swap = |ss: &StateSpace, o: &MultiOrbit| swap_crossed_corners(ss, o, segment);
+                let onward = self.past_contact((w_g, t_g), sigma, swap)?;
                 Ok((!onward).then(|| format!("{stop}: no orbit of the new signature past it")))
             }
             _ => Ok(Some(format!("{stop}: not continued through"))),
@@ -273,26 +280,27 @@ impl MultiWalk<'_> {
         Ok(true)
     }
 
-    /// Past the grazing orbit `w_g` (tangent `t_g`, `sigma` from the last point) of the
-    /// appearing `contact` (segment, output, maximum): the family's "virtual" solution a
-    /// step `h` beyond it (from the rest of the step, at least half the step; halved up to
-    /// 5 times) split at the output's edge crossings of every extremum beyond its edge
-    /// there ([`split_crossed`]: a symmetric orbit grazes at two extrema at once) and
-    /// corrected at its airspeed, kept when every margin of it is positive (a true orbit of
-    /// the new signature): recorded, and the branch goes on in its family. `false` when
-    /// none is.
-    fn past_appearing(
+    /// Past the grazing orbit `w_g` (tangent `t_g`, `sigma` from the last point) of an
+    /// appearing extremum or a corner: the family's "virtual" solution a step `h` beyond it
+    /// (from the rest of the step, at least half the step; halved up to 5 times)
+    /// re-segmented by `resegment` (an appearing extremum: split at the output's edge
+    /// crossings of every extremum beyond its edge there, [`split_crossed`]; a corner: its
+    /// segment swapped for the crossings' other order, [`swap_crossed_corners`]; a
+    /// symmetric orbit meets two contacts at once) and corrected at its airspeed, kept when
+    /// every margin of it is positive (a true orbit of the new signature): recorded, and
+    /// the branch goes on in its family. `false` when none is.
+    fn past_contact(
         &mut self,
         (w_g, t_g): (DVector<f64>, DVector<f64>),
         sigma: f64,
-        contact: (usize, usize, bool),
+        resegment: impl Fn(&StateSpace, &MultiOrbit) -> Option<MultiOrbit>,
     ) -> Result<bool, ContinuationError> {
         let (airfoil, rfa) = (self.course.airfoil, self.course.rfa);
         let mut h = (self.course.ds - sigma).max(0.5 * self.course.ds);
         for _ in 0..6 {
             let beyond = self.course.frame.point_at(airfoil, rfa, &w_g, &t_g, h);
             if let Some((_, virtual_orbit, ss)) = beyond {
-                let Some(guess) = split_crossed(&ss, &virtual_orbit, contact) else {
+                let Some(guess) = resegment(&ss, &virtual_orbit) else {
                     return Ok(false);
                 };
                 let corrected = correct_multi(&ss, &guess);
