@@ -129,7 +129,11 @@ fn continue_with_two_nonlinearities_refuses_what_it_cannot_do() {
 /// symmetric, its minimum above it (`UU`) reach the flap's edges (21.2616 m/s, the core test
 /// `the_two_output_branch_goes_through_a_grazing`); a `grazing` point there, and past it
 /// the branch goes on in the new signature (the flap dipping into its gap at both: four
-/// segments more, two letters each), turns at a fold and stops at a corner.
+/// segments more, two letters each), turns at a fold and reaches a corner (21.2833 m/s: the
+/// flap and the pitch at their edges at once, segments 2 and 8 shrinking to zero), another
+/// `grazing` point, past which it goes on with those two segments swapped for the
+/// crossings' other order (the same count; before corners were carried through, the
+/// direction stopped there, naming "a corner", with the same points up to it).
 #[test]
 fn continue_with_two_nonlinearities_goes_through_a_grazing() {
     let model = with_pitch("continue-several-grazing.json");
@@ -157,11 +161,32 @@ fn continue_with_two_nonlinearities_goes_through_a_grazing() {
         s.split(' ').count()
     };
     let old = segments(&points[g]);
-    assert!(g > 0, "{}", v["stops"]);
-    for p in &points[..g] {
+    // The backward side is listed reversed: the corner comes before the grazing.
+    let c = points[..g]
+        .iter()
+        .rposition(|p| p["bifurcation"] == "grazing")
+        .unwrap_or_else(|| panic!("no corner before the grazing: {}", v["stops"]));
+    assert!((speed(&points[c]) - 21.2833).abs() < 1e-3, "{}", points[c]);
+    assert!(c > 0, "{}", v["stops"]);
+    for p in &points[c..g] {
         assert_eq!(segments(p), old + 4, "{p}");
     }
-    assert!(v["folds"].as_array().unwrap().len() == 1, "{}", v["folds"]);
+    let letters = |p: &serde_json::Value| -> Vec<String> {
+        let s = p["signature"].as_str().unwrap();
+        s.split(' ').map(String::from).collect()
+    };
+    let (at, past) = (letters(&points[c]), letters(&points[c - 1]));
+    assert_eq!(past.len(), at.len());
+    let changed: Vec<usize> = (0..at.len()).filter(|&k| at[k] != past[k]).collect();
+    assert_eq!(changed, [2, 8], "{at:?} -> {past:?}");
+    let folds = v["folds"].as_array().unwrap();
+    assert!(
+        folds.iter().any(|f| (speed(f) - 21.2297).abs() < 1e-3),
+        "{folds:?}"
+    );
     let stops = v["stops"].as_array().unwrap();
-    assert!(stops[1].as_str().unwrap().contains("a corner"), "{stops:?}");
+    assert!(
+        !stops[1].as_str().unwrap().contains("a corner"),
+        "{stops:?}"
+    );
 }
