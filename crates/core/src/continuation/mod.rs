@@ -65,8 +65,8 @@
 //! Jacobian and monodromy (no saltation: every law is continuous at its edges); they start
 //! from a settled run ([`multi_orbit_from_run`]) and are followed by the same corrector
 //! ([`follow_multi`]: folds and multiplier crossings as below, grazing of any output located
-//! and carried through into the new signature, a corner located and the branch stopped
-//! there). The residual, Newton, the corrector and the step loop (`course.rs`) are generic
+//! and carried through into the new signature, a corner located and carried through with
+//! its segment swapped for the crossings' other order). The residual, Newton, the corrector and the step loop (`course.rs`) are generic
 //! over `shooting.rs`'s trait; the one-output numbers are unchanged by it.
 //!
 //! **Period doubling.** A real multiplier through −1 is located by regula falsi on

@@ -2,8 +2,8 @@
 //! pseudo-arclength steps of `course.rs` on the shooting equations of `multi_orbit.rs`,
 //! folds and multipliers through the unit circle found between the points as for one
 //! output (`branch.rs`), and grazing of any output located and carried through into the
-//! new signature (`multi_grazing.rs`); a corner, where two outputs reach their edges at
-//! once, stops the branch.
+//! new signature (`multi_grazing.rs`), as is a corner, where two outputs reach their edges
+//! at once (the segment between their crossings swapped for the other order).
 
 use nalgebra::DVector;
 
@@ -55,10 +55,16 @@ const VANISHING: f64 = 0.02;
 /// edge, the segment split at the output's two crossings of that edge a step beyond the
 /// contact; before an excursion vanishes, the excursion merged into its neighbours and the
 /// contact located on the family without it. A direction stops at the speed range, after
-/// `max_points`, when the step falls below `min_step`, at a corner (a segment between
-/// crossings of two outputs shrinking to zero: both at their edges at once; located and
-/// recorded as a `grazing` point, the stop naming it and the signature), at a contact at
-/// the orbit's start, or where no orbit of the new signature is found past a grazing.
+/// `max_points`, when the step falls below `min_step`, at a contact at the orbit's start,
+/// or where no orbit of the new signature is found past a grazing or a corner. A corner (a
+/// segment `k` between crossings of two different outputs `i` then `j` shrinking to zero:
+/// both at their edges at once) is located as a grazing is (its margin `τ_k / T`, to
+/// 1e-10), recorded as a `grazing` point, and carried through: a step beyond it the
+/// family's "virtual" orbit (`τ_k < 0`) has segment `k` replaced by output `i` still in its
+/// previous region and output `j` already in its next (`j` crossing first), durations
+/// `τ_{k−1} + τ_k`, `−τ_k`, `τ_{k+1} + τ_k`, corrected by Newton's method and kept when
+/// every margin is positive; the monodromy is continuous there (every field continuous at
+/// both edges: no saltation), and so are the multipliers.
 pub fn follow_multi(
     airfoil: &Airfoil,
     rfa: &RationalApproximation,
