@@ -6,25 +6,14 @@
 //! pitch crosses first (`GU`, `GL`).
 
 use super::multi_orbit::{multi_system_at, output_law};
-use super::multi_tests::{conner_with, print_points, start_at};
-use super::test_flows::verner;
+use super::multi_tests::{
+    against_own_run, conner_with, nearest_stable, print_points, start_at, verner_closure,
+};
 use super::*;
 use crate::simulate::{simulate, SimulationOptions};
 use crate::statespace::StateSpace;
 use freeplay_ode::Region;
 use nalgebra::DVector;
-
-/// The closure `|φ_T(x₀) − x₀|∞ / |x₀|∞` of the branch point `p` under Verner (rtol 1e-12).
-fn closure(
-    airfoil: &crate::Airfoil,
-    rfa: &crate::aero::RationalApproximation,
-    p: &BranchPoint,
-) -> f64 {
-    let ss = multi_system_at(airfoil, rfa, p.summary.velocity).unwrap();
-    let x0 = DVector::from_vec(p.summary.state.clone());
-    let back = verner(&ss, &x0, p.summary.period);
-    (&back - &x0).amax() / x0.amax()
-}
 
 /// The largest distance between the multipliers of `a` and `b`, each of `a`'s matched to
 /// the nearest of `b`'s.
@@ -139,7 +128,7 @@ fn the_two_output_branch_goes_through_a_corner() {
     assert_eq!(changed, [2, 10]);
     assert_eq!((old[2], new[2], old[10], new[10]), ("LG", "GU", "UG", "GL"));
     assert!(b.stops[0].contains("left the speed range"), "{:?}", b.stops);
-    let closures = [before, at, after, &b.points[c + 2]].map(|p| closure(&airfoil, &rfa, p));
+    let closures = [before, at, after, &b.points[c + 2]].map(|p| verner_closure(&airfoil, &rfa, p));
     eprintln!("closure under Verner around the corner: {closures:?}");
     assert!(closures.iter().all(|&c| c < 1e-11), "{closures:?}");
     let rates = [(c - 2, c - 1), (c - 1, c), (c, c + 1), (c + 1, c + 2)].map(|(i, j)| {
@@ -153,23 +142,11 @@ fn the_two_output_branch_goes_through_a_corner() {
         (lo.min(r), hi.max(r))
     });
     assert!(hi / lo - 1.0 < 1e-2, "{rates:?}");
-    let stable_past = b
-        .points
-        .iter()
-        .filter(|p| p.summary.stable && p.summary.signature == after.summary.signature)
-        .min_by(|x, y| {
-            (x.summary.velocity - 16.5)
-                .abs()
-                .total_cmp(&(y.summary.velocity - 16.5).abs())
-        })
-        .unwrap();
+    let stable_past = nearest_stable(b, 16.5, |p| p.summary.signature == after.summary.signature);
     for p in [after, stable_past] {
+        let (da, dt) = against_own_run(&airfoil, &rfa, p);
         let ss = multi_system_at(&airfoil, &rfa, p.summary.velocity).unwrap();
         let x0 = DVector::from_vec(p.summary.state.clone());
-        let (amplitude, period) = super::flap_tests::lco_from(&ss, &x0, 60.0, 5.0);
-        let period = period.unwrap();
-        let da = (amplitude - p.summary.pitch_amplitude_ratio).abs() / amplitude;
-        let dt = (period - p.summary.period).abs() / period;
         let mut o = SimulationOptions::new(60.0, 1e3 * ss.gap).unwrap();
         o.output_interval = 1.0;
         let settled = simulate(&ss, &x0, &o).unwrap().final_state;
@@ -177,8 +154,8 @@ fn the_two_output_branch_goes_through_a_corner() {
         let run_signature = signature_of(&sequence);
         let expected: Vec<String> = p.summary.signature.split(' ').map(String::from).collect();
         eprintln!(
-            "U {:.4} {}: 60-s run from its state |β|/s {amplitude:.8} T {period:.8e}; branch {:.8} {:.8e}; rel {da:.2e} {dt:.2e}; run's switching {} (shortest stretch {shortest:.2e} s)",
-            p.summary.velocity, p.summary.signature, p.summary.pitch_amplitude_ratio, p.summary.period, run_signature.join(" ")
+            "  its switching over one more period: {} (shortest stretch {shortest:.2e} s)",
+            run_signature.join(" ")
         );
         assert!(da < 5e-14, "{da:e}");
         assert!(dt < 3e-13, "{dt:e}");

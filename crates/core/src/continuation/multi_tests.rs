@@ -9,6 +9,7 @@
 use super::multi_orbit::multi_system_at;
 use super::test_flows::{fd_monodromy, verner};
 use super::*;
+use crate::aero::RationalApproximation;
 use crate::response::ResponseOptions;
 use crate::statespace::StateSpace;
 use crate::test_support::model_text;
@@ -119,6 +120,55 @@ fn against_time_domain(airfoil: &Airfoil, p: &BranchPoint) -> (f64, f64) {
     (da, dt)
 }
 
+/// The closure `|φ_T(x₀) − x₀|∞ / |x₀|∞` of the branch point `p` under Verner (rtol 1e-12).
+pub(super) fn verner_closure(
+    airfoil: &Airfoil,
+    rfa: &RationalApproximation,
+    p: &BranchPoint,
+) -> f64 {
+    let ss = multi_system_at(airfoil, rfa, p.summary.velocity).unwrap();
+    let x0 = DVector::from_vec(p.summary.state.clone());
+    let back = verner(&ss, &x0, p.summary.period);
+    (&back - &x0).amax() / x0.amax()
+}
+
+/// The stable point of `b` that `keep` accepts with the airspeed nearest `target`.
+pub(super) fn nearest_stable(
+    b: &Branch,
+    target: f64,
+    keep: impl Fn(&BranchPoint) -> bool,
+) -> &BranchPoint {
+    b.points
+        .iter()
+        .filter(|p| p.summary.stable && keep(p))
+        .min_by(|x, y| {
+            (x.summary.velocity - target)
+                .abs()
+                .total_cmp(&(y.summary.velocity - target).abs())
+        })
+        .unwrap()
+}
+
+/// The relative differences `(max|β|/s, period)` of the branch point `p` from the 60-s
+/// exact response from its own state (its last 5 s: [`super::flap_tests::lco_from`]).
+pub(super) fn against_own_run(
+    airfoil: &Airfoil,
+    rfa: &RationalApproximation,
+    p: &BranchPoint,
+) -> (f64, f64) {
+    let ss = multi_system_at(airfoil, rfa, p.summary.velocity).unwrap();
+    let x0 = DVector::from_vec(p.summary.state.clone());
+    let (amplitude, period) = super::flap_tests::lco_from(&ss, &x0, 60.0, 5.0);
+    let period = period.unwrap();
+    let da = (amplitude - p.summary.pitch_amplitude_ratio).abs() / amplitude;
+    let dt = (period - p.summary.period).abs() / period;
+    eprintln!(
+        "U {:.4} {}: 60-s run from its state |β|/s {amplitude:.8} T {period:.8e}; branch {:.8} {:.8e}; rel {da:.2e} {dt:.2e}",
+        p.summary.velocity, p.summary.signature, p.summary.pitch_amplitude_ratio, p.summary.period
+    );
+    (da, dt)
+}
+
 /// (c) The branch equals the time domain: at the start (15 m/s) and at the stable branch
 /// point nearest 16.5 m/s (the last one, 15.472 m/s, after 12 points each way from 14.48),
 /// the period and max|β|/s of the branch against a 60-s exact response at that point's
@@ -140,16 +190,7 @@ fn the_two_output_branch_equals_the_time_domain() {
     print_points(b);
     assert_eq!(found.amplitudes.len(), b.points.len());
     let start = b.points.iter().find(|p| p.point == 0).unwrap();
-    let other = b
-        .points
-        .iter()
-        .filter(|p| p.summary.stable)
-        .min_by(|x, y| {
-            (x.summary.velocity - 16.5)
-                .abs()
-                .total_cmp(&(y.summary.velocity - 16.5).abs())
-        })
-        .unwrap();
+    let other = nearest_stable(b, 16.5, |_| true);
     for p in [start, other] {
         let (da, dt) = against_time_domain(&airfoil, p);
         assert!(da < 5e-14, "{da:e}");
@@ -272,8 +313,8 @@ fn the_two_output_branch_goes_through_its_corners() {
 /// segment 0 (`UU`) the upper one: measured at 21.2616 m/s, the grazing orbit's smallest
 /// |margin| 4.6e-13 (bound 5e-12, ≈ 10×; located to 1e-10 of s by regula falsi, which
 /// stopped well below). Past it the flap dips into its gap at both (`UU GU UU`, `LL GL LL`:
-/// four segments more), the new family folds at 21.2297 m/s and ends at a corner
-/// (21.2833 m/s). Against a second method: the orbits on both sides of the contact and the
+/// four segments more), the new family folds at 21.2297 m/s and reaches a corner
+/// (21.2833 m/s), carried through (`multi_corner_tests.rs`; e2e `continue_several.rs`). Against a second method: the orbits on both sides of the contact and the
 /// grazing orbit close under Verner (rtol 1e-12) to 9.0e-13 of the state (bound 1e-11, as
 /// (a)); a stable point on each side (21.4533 m/s, old signature; 21.2405 m/s, new), the
 /// 60-s exact response from its state against the branch: max|β|/s 5.3e-14 and 1.8e-14,
@@ -316,40 +357,20 @@ fn the_two_output_branch_goes_through_a_grazing() {
     let count = |s: &str| s.split(' ').count();
     assert_eq!(count(&past.summary.signature), count(old) + 4);
     assert!(past.summary.velocity < u_g);
-    let mut worst_closure: f64 = 0.0;
-    for p in [&b.points[g + 1], &b.points[g], past, &b.points[g - 2]] {
-        let ss = multi_system_at(&airfoil, &rfa, p.summary.velocity).unwrap();
-        let x0 = DVector::from_vec(p.summary.state.clone());
-        let back = verner(&ss, &x0, p.summary.period);
-        worst_closure = worst_closure.max((&back - &x0).amax() / x0.amax());
-    }
+    let worst_closure = [&b.points[g + 1], &b.points[g], past, &b.points[g - 2]]
+        .map(|p| verner_closure(&airfoil, &rfa, p))
+        .into_iter()
+        .fold(0.0, f64::max);
     eprintln!("closure under Verner around the grazing: {worst_closure:.2e}");
     assert!(worst_closure < 1e-11, "{worst_closure:e}");
     let side = |new: bool, target: f64| {
-        b.points
-            .iter()
-            .filter(|p| p.summary.stable && (p.summary.signature != *old) == new)
-            .min_by(|x, y| {
-                (x.summary.velocity - target)
-                    .abs()
-                    .total_cmp(&(y.summary.velocity - target).abs())
-            })
-            .unwrap()
+        nearest_stable(b, target, |p| (p.summary.signature != *old) == new)
     };
     let fold = b.folds[0].velocity;
     eprintln!("fold of the new family at {fold:.6} m/s");
     assert!(fold < u_g && fold > u_g - 0.1, "{fold}");
     for p in [side(false, u_g + 0.2), side(true, 0.5 * (u_g + fold))] {
-        let ss = multi_system_at(&airfoil, &rfa, p.summary.velocity).unwrap();
-        let x0 = DVector::from_vec(p.summary.state.clone());
-        let (amplitude, period) = super::flap_tests::lco_from(&ss, &x0, 60.0, 5.0);
-        let period = period.unwrap();
-        let da = (amplitude - p.summary.pitch_amplitude_ratio).abs() / amplitude;
-        let dt = (period - p.summary.period).abs() / period;
-        eprintln!(
-            "U {:.4} {}: 60-s run from its state |β|/s {amplitude:.8} T {period:.8e}; branch {:.8} {:.8e}; rel {da:.2e} {dt:.2e}",
-            p.summary.velocity, p.summary.signature, p.summary.pitch_amplitude_ratio, p.summary.period
-        );
+        let (da, dt) = against_own_run(&airfoil, &rfa, p);
         assert!(da < 1e-13, "{da:e}");
         assert!(dt < 3e-13, "{dt:e}");
     }
