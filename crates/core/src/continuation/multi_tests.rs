@@ -107,17 +107,23 @@ pub(super) fn print_points(b: &Branch) {
     }
 }
 
-/// The relative differences `(max|β|/s, period)` of the branch point `p` from the 60-s
-/// exact response at its airspeed ([`time_domain`]).
-fn against_time_domain(airfoil: &Airfoil, p: &BranchPoint) -> (f64, f64) {
-    let (amplitude, period) = time_domain(airfoil, p.summary.velocity);
+/// The relative differences `(max|β|/s, period)` of the branch point `p` from the
+/// `amplitude` and `period` of a time response (`what`), printed.
+fn relative_to(p: &BranchPoint, (amplitude, period): (f64, f64), what: &str) -> (f64, f64) {
     let da = (amplitude - p.summary.pitch_amplitude_ratio).abs() / amplitude;
     let dt = (period - p.summary.period).abs() / period;
     eprintln!(
-        "U {:.4} {}: time domain |β|/s {amplitude:.8} T {period:.8e}; branch {:.8} {:.8e}; rel {da:.2e} {dt:.2e}",
+        "U {:.4} {}: {what} |β|/s {amplitude:.8} T {period:.8e}; branch {:.8} {:.8e}; rel {da:.2e} {dt:.2e}",
         p.summary.velocity, p.summary.signature, p.summary.pitch_amplitude_ratio, p.summary.period
     );
     (da, dt)
+}
+
+/// The relative differences `(max|β|/s, period)` of the branch point `p` from the 60-s
+/// exact response at its airspeed ([`time_domain`]).
+fn against_time_domain(airfoil: &Airfoil, p: &BranchPoint) -> (f64, f64) {
+    let found = time_domain(airfoil, p.summary.velocity);
+    relative_to(p, found, "time domain")
 }
 
 /// The closure `|φ_T(x₀) − x₀|∞ / |x₀|∞` of the branch point `p` under Verner (rtol 1e-12).
@@ -159,14 +165,7 @@ pub(super) fn against_own_run(
     let ss = multi_system_at(airfoil, rfa, p.summary.velocity).unwrap();
     let x0 = DVector::from_vec(p.summary.state.clone());
     let (amplitude, period) = super::flap_tests::lco_from(&ss, &x0, 60.0, 5.0);
-    let period = period.unwrap();
-    let da = (amplitude - p.summary.pitch_amplitude_ratio).abs() / amplitude;
-    let dt = (period - p.summary.period).abs() / period;
-    eprintln!(
-        "U {:.4} {}: 60-s run from its state |β|/s {amplitude:.8} T {period:.8e}; branch {:.8} {:.8e}; rel {da:.2e} {dt:.2e}",
-        p.summary.velocity, p.summary.signature, p.summary.pitch_amplitude_ratio, p.summary.period
-    );
-    (da, dt)
+    relative_to(p, (amplitude, period.unwrap()), "60-s run from its state")
 }
 
 /// (c) The branch equals the time domain: at the start (15 m/s) and at the stable branch
