@@ -205,6 +205,7 @@ pub(super) fn assemble(
         }
         // The tangent's airspeed component changes sign across a fold.
         if a.speed_tangent * b.speed_tangent < 0.0 {
+            let bracket = (a.arclength, b.arclength);
             let (a, b, c) = if i + 1 < ordered.len() {
                 (a, b, &ordered[i + 1])
             } else if i >= 2 {
@@ -212,7 +213,7 @@ pub(super) fn assemble(
             } else {
                 continue;
             };
-            let fold = vertex(
+            let located = vertex(
                 [a.arclength, b.arclength, c.arclength],
                 [a.summary.velocity, b.summary.velocity, c.summary.velocity],
                 [
@@ -221,7 +222,10 @@ pub(super) fn assemble(
                     c.summary.pitch_amplitude_ratio,
                 ],
                 a.summary.dof,
+                bracket,
             );
+            // A vertex far outside the bracket is no fold location ([`vertex`]).
+            let Some(fold) = located else { continue };
             folds.push(fold);
             bifurcations.push(Bifurcation {
                 kind: "fold",
@@ -285,8 +289,20 @@ fn crossing(a: &OrbitSummary, b: &OrbitSummary) -> Bifurcation {
 }
 
 /// The extremum of the parabola `U(σ)` through three points, and `A(σ)` there (of the
-/// switching output on `dof`).
-fn vertex(s: [f64; 3], u: [f64; 3], a: [f64; 3], dof: NonlinearDof) -> Fold {
+/// switching output on `dof`); `None` when it lies further than the bracket's width outside
+/// `bracket`, the arclengths of the two points between which the tangent's airspeed
+/// component changes sign: `U(σ)` turns between them, and a vertex that far is an
+/// extrapolation the points do not support (it came of a tangent mis-oriented past a
+/// vanishing excursion: 42 widths out, 0.4 m/s below every point). A genuine fold next to
+/// a grazing has its vertex just outside (the 21.2297 m/s fold of the two-output branch in
+/// `tests/tests/continue_several.rs`: 0.07 widths), where the parabola's asymmetry error is.
+fn vertex(
+    s: [f64; 3],
+    u: [f64; 3],
+    a: [f64; 3],
+    dof: NonlinearDof,
+    bracket: (f64, f64),
+) -> Option<Fold> {
     let fit = |y: [f64; 3]| {
         let (x0, x1, x2) = (s[0], s[1], s[2]);
         let d = (x0 - x1) * (x0 - x2) * (x1 - x2);
@@ -299,10 +315,14 @@ fn vertex(s: [f64; 3], u: [f64; 3], a: [f64; 3], dof: NonlinearDof) -> Fold {
     };
     let (p, q, r) = fit(u);
     let sv = if p != 0.0 { -q / (2.0 * p) } else { s[1] };
+    let (lo, hi) = (bracket.0.min(bracket.1), bracket.0.max(bracket.1));
+    if !(2.0 * lo - hi..=2.0 * hi - lo).contains(&sv) {
+        return None;
+    }
     let (pa, qa, ra) = fit(a);
-    Fold {
+    Some(Fold {
         velocity: p * sv * sv + q * sv + r,
         pitch_amplitude_ratio: pa * sv * sv + qa * sv + ra,
         dof,
-    }
+    })
 }

@@ -527,7 +527,14 @@ pub(super) fn past_vanishing(
     }
 }
 
-/// [`past_vanishing`] on the family without the excursion.
+/// A located grazing orbit is a true orbit when every margin but the grazing contact's is
+/// above −this (the contact's own is within ~1e-10 of zero there; the case this guards, a
+/// symmetric orbit of two outputs with one of its two vanishing excursions merged, has the
+/// other's duration at −8e-3 of the period).
+pub(super) const TRUE_ORBIT_MARGIN: f64 = 1e-6;
+
+/// [`past_vanishing`] on the family without the excursion; `None` also when the located
+/// grazing orbit is not a true orbit (another margin below −[`TRUE_ORBIT_MARGIN`]).
 fn past_vanishing_merged(
     airfoil: &Airfoil,
     rfa: &RationalApproximation,
@@ -596,9 +603,17 @@ fn past_vanishing_merged(
     let Some(sigma) = bracket else {
         return Ok(None);
     };
-    let Some((w_g, grazing_orbit, _)) = new_frame.point_at(airfoil, rfa, &w_m, &t_m, sigma) else {
+    let Some((w_g, grazing_orbit, ss_g)) = new_frame.point_at(airfoil, rfa, &w_m, &t_m, sigma)
+    else {
         return Ok(None);
     };
+    // Not a true orbit when another contact is past its edge there.
+    let past_edge = margins(&ss_g, &grazing_orbit)
+        .iter()
+        .any(|m| m.contact != contact && m.value < -TRUE_ORBIT_MARGIN);
+    if past_edge {
+        return Ok(None);
+    }
     let Some(t_g) = new_frame.tangent_at(airfoil, rfa, &w_g, &t_m)? else {
         return Ok(None);
     };

@@ -307,6 +307,43 @@ pub(crate) fn merge_vanishing(
     Some((merged, contact))
 }
 
+/// `orbit` with every excursion of `vanishing` (`(segment, output)`, distinct segments)
+/// merged by [`merge_vanishing`], the latest segment first so that the earlier indices
+/// hold (a symmetric orbit's two excursions vanish at once), and the contacts of the merged
+/// family they become, each named by its segment in the merged orbit. `None` when a merge
+/// leaves one product region.
+pub(crate) fn merge_all_vanishing(
+    orbit: &MultiOrbit,
+    vanishing: &[(usize, usize)],
+) -> Option<(MultiOrbit, Vec<MultiContact>)> {
+    let mut order = vanishing.to_vec();
+    order.sort_by(|a, b| b.0.cmp(&a.0));
+    let mut merged = orbit.clone();
+    let mut contacts = Vec::new();
+    for &(segment, output) in &order {
+        let (next, contact) = merge_vanishing(&merged, segment, output)?;
+        merged = next;
+        contacts.push(contact);
+    }
+    // Each merge of an earlier segment removed two segments before the later contacts.
+    let earlier = |k: usize| 2 * order.iter().filter(|&&(j, _)| j < k).count();
+    let contacts = order
+        .iter()
+        .zip(contacts)
+        .map(|(&(k, _), contact)| match contact {
+            MultiContact::Appearing {
+                output, maximum, ..
+            } => MultiContact::Appearing {
+                segment: k - 1 - earlier(k),
+                output,
+                maximum,
+            },
+            other => other,
+        })
+        .collect();
+    Some((merged, contacts))
+}
+
 /// `orbit` (a solution just past the appearing `contact`) with every extremum beyond its
 /// edge split out ([`split_appearing`], the latest segment first so that the earlier
 /// indices hold): `contact`'s, and any other that crossed with it (a symmetric orbit's

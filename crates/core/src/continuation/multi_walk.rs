@@ -10,9 +10,10 @@ use nalgebra::DVector;
 use super::arclength::{locate, Frame};
 use super::branch::{assemble, Branch};
 use super::course::{both_ways, run, Corrected, Course, Step, Visit};
+use super::grazing::TRUE_ORBIT_MARGIN;
 use super::multi_grazing::{
-    contact_dof, margin_of, merge_vanishing, multi_margins, split_crossed, swap_crossed_corners,
-    MultiContact, MultiMargin,
+    contact_dof, margin_of, merge_all_vanishing, multi_margins, split_crossed,
+    swap_crossed_corners, MultiContact, MultiMargin,
 };
 use super::multi_orbit::{correct_multi, multi_system_at, MultiOrbit};
 use super::multi_summary::{summarize_multi, Amplitudes};
@@ -141,9 +142,9 @@ impl<'a> Visit<'a, MultiOrbit> for MultiWalk<'a> {
         let (ds, speed) = (self.course.ds, t_new[t_new.len() - 1]);
         self.course.push(summary, ds, speed, false, None);
         self.amplitudes.push(amplitudes);
-        let soon = margins
+        let soon: Vec<MultiContact> = margins
             .iter()
-            .find(|m| {
+            .filter(|m| {
                 matches!(
                     m.contact,
                     MultiContact::Vanishing { .. } | MultiContact::AtStart
@@ -153,13 +154,20 @@ impl<'a> Visit<'a, MultiOrbit> for MultiWalk<'a> {
                         .iter()
                         .any(|p| p.contact == m.contact && p.value > m.value)
             })
-            .copied();
+            .map(|m| m.contact)
+            .collect();
+        // Every excursion about to vanish (a symmetric orbit's two vanish at once).
+        let vanishing: Vec<(usize, usize)> = soon
+            .iter()
+            .filter_map(|c| match *c {
+                MultiContact::Vanishing { segment, output } => Some((segment, output)),
+                _ => None,
+            })
+            .collect();
         self.margins = margins;
         self.course.advance(w_new, t_new, iterations);
-        match soon.map(|m| m.contact) {
-            Some(MultiContact::Vanishing { segment, output }) => {
-                self.past_vanishing(segment, output)
-            }
+        match soon.first().copied() {
+            Some(MultiContact::Vanishing { .. }) => self.past_vanishing(&vanishing),
             Some(contact) => Ok(Some(format!(
                 "grazing ahead of the {} output near {:.3} m/s ({}: an excursion about to vanish, not continued through; signature {})",
                 contact_dof(&ss, contact),
@@ -325,19 +333,22 @@ impl MultiWalk<'_> {
         Ok(false)
     }
 
-    /// The excursion `segment` of output `output` about to vanish past the last point
-    /// (a true orbit, `τ_k / T` below [`VANISHING`] and falling): the family with it is
-    /// singular at the contact (`τ_k ∝ √|U − U_g|`), so the contact is located on the
-    /// family without it. The last orbit merged ([`merge_vanishing`]) and corrected at its
-    /// airspeed is that family's "virtual" orbit, its extremum just beyond the edge; it is
-    /// followed the way the branch was going, in steps from 1e-4 doubling up to
-    /// 20 × `max_step`, until that extremum's margin turns positive, then regula falsi
-    /// locates the grazing orbit, recorded; the branch goes on from it.
+    /// The excursions `vanishing` (`(segment, output)`, the first the one named in a stop)
+    /// about to vanish past the last point (a true orbit, `τ_k / T` below [`VANISHING`]
+    /// and falling; a symmetric orbit's two at once): the family with them is singular at
+    /// the contact (`τ_k ∝ √|U − U_g|`), so the contact is located on the family without
+    /// them. The last orbit with all of them merged ([`merge_all_vanishing`]; merging one of
+    /// a symmetric pair leaves the other's duration negative, an orbit of no true family)
+    /// and corrected at its airspeed is that family's "virtual" orbit, its extrema just
+    /// beyond their edges; it is followed the way the branch was going, in steps from 1e-4
+    /// doubling up to 20 × `max_step`, until the least of those extrema's margins turns
+    /// positive, then regula falsi locates the grazing orbit, recorded when every other
+    /// margin of it is positive (a true orbit); the branch goes on from it.
     fn past_vanishing(
         &mut self,
-        segment: usize,
-        output: usize,
+        vanishing: &[(usize, usize)],
     ) -> Result<Option<String>, ContinuationError> {
+        let (segment, output) = vanishing[0];
         let c = &self.course;
         let (airfoil, rfa) = (c.airfoil, c.rfa);
         let orbit = c.frame.sc.orbit(&c.frame.template, &c.w);
@@ -349,13 +360,19 @@ impl MultiWalk<'_> {
                 orbit.velocity
             )))
         };
-        let Some((guess, contact)) = merge_vanishing(&orbit, segment, output) else {
+        let Some((guess, contacts)) = merge_all_vanishing(&orbit, vanishing) else {
             return stop("past it the orbit stays in one region");
         };
         let Ok(merged) = correct_multi(&ss, &guess) else {
             return stop("the orbit without the excursion is not found");
         };
-        let Some(here) = margin_of(&ss, &merged, contact) else {
+        let least = |ss: &StateSpace, o: &MultiOrbit| {
+            contacts
+                .iter()
+                .map(|&c| margin_of(ss, o, c))
+                .try_fold(f64::INFINITY, |m, v| v.map(|v| m.min(v)))
+        };
+        let Some(here) = least(&ss, &merged) else {
             return stop("the orbit without the excursion has no extremum there");
         };
         let speed = c.t[c.t.len() - 1];
@@ -364,7 +381,7 @@ impl MultiWalk<'_> {
         }
         let c = &self.course;
         let point = |s: f64| c.frame.point_at(airfoil, rfa, &c.w, &c.t, s);
-        let margin = |s: f64| point(s).and_then(|(_, o, ss)| margin_of(&ss, &o, contact));
+        let margin = |s: f64| point(s).and_then(|(_, o, ss)| least(&ss, &o));
         let mut sigma = (here >= 0.0).then_some(0.0);
         let (mut a, mut fa, mut b) = (0.0, here, 1e-4);
         while sigma.is_none() && b <= 20.0 * c.options.max_step {
@@ -378,6 +395,14 @@ impl MultiWalk<'_> {
         let Some((w_g, grazing_orbit, ss_g)) = sigma.and_then(point) else {
             return stop("the grazing orbit could not be located");
         };
+        let past_edge = multi_margins(&ss_g, &grazing_orbit)
+            .iter()
+            .any(|m| !contacts.contains(&m.contact) && m.value < -TRUE_ORBIT_MARGIN);
+        if past_edge {
+            return stop(
+                "at the grazing orbit another contact is past its edge (not a true orbit)",
+            );
+        }
         let Some(t_g) = c.tangent_at(&w_g)? else {
             return stop("singular tangent at the grazing orbit");
         };
