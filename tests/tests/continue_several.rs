@@ -184,9 +184,71 @@ fn continue_with_two_nonlinearities_goes_through_a_grazing() {
         folds.iter().any(|f| (speed(f) - 21.2297).abs() < 1e-3),
         "{folds:?}"
     );
+    folds_where_the_branch_turns(&v);
     let stops = v["stops"].as_array().unwrap();
     assert!(
         !stops[1].as_str().unwrap().contains("a corner"),
         "{stops:?}"
+    );
+}
+
+/// The folds of the grazing branch of `continue_with_two_nonlinearities_goes_through_a_grazing`
+/// are where its listed speeds turn, and only there. Past its 21.4471 m/s corner and the
+/// 21.5344 m/s fold, a symmetric orbit's two excursions vanish at once; before both were
+/// merged, one was, and the "grazing orbit" located on that family (21.4222 m/s) had the
+/// other's duration at −8e-3 of the period (not a true orbit), its tangent reversed in
+/// airspeed: two folds between monotone points, 21.4215 and 21.0144 m/s (a parabola
+/// vertex 42 bracket widths out, amplitude 19.3 against 13.2 … 13.3 there), and
+/// `lowest_lco_speed` 21.0144. Now: exactly one fold per turn of the listed speeds, each
+/// beyond its extreme point in speed by at most 1e-3 m/s (measured 3.0e-4 at the
+/// 21.5344 m/s maximum, 1.3e-5 at the 21.2297 m/s minimum: the parabola through three
+/// points about a turn one step wide) and with the amplitude of a point beside it
+/// (within the three points' range); both folds the values they had before (regression
+/// pins: unchanged to the last digit, 1e-9 m/s allowed), and `lowest_lco_speed` the
+/// lower fold, below every point by at most 1e-3 m/s (measured 1.3e-5).
+fn folds_where_the_branch_turns(v: &serde_json::Value) {
+    let points = v["points"].as_array().unwrap();
+    let u: Vec<f64> = points
+        .iter()
+        .map(|p| p["velocity"].as_f64().unwrap())
+        .collect();
+    let a: Vec<f64> = points
+        .iter()
+        .map(|p| p["flap_amplitude_ratio"].as_f64().unwrap())
+        .collect();
+    let turns: Vec<usize> = (1..u.len() - 1)
+        .filter(|&i| (u[i] - u[i - 1]) * (u[i + 1] - u[i]) < 0.0)
+        .collect();
+    let folds = v["folds"].as_array().unwrap();
+    assert_eq!(folds.len(), turns.len(), "{folds:?} at turns {turns:?}");
+    for (fold, &t) in folds.iter().zip(&turns) {
+        let (fu, fa) = (
+            fold["velocity"].as_f64().unwrap(),
+            fold["flap_amplitude_ratio"].as_f64().unwrap(),
+        );
+        let maximum = u[t] > u[t - 1];
+        let beyond = if maximum { fu - u[t] } else { u[t] - fu };
+        assert!((0.0..=1e-3).contains(&beyond), "{fold} at point {t}");
+        let window = &a[t - 1..=t + 1];
+        let (lo, hi) = window
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                (l.min(x), h.max(x))
+            });
+        assert!((lo..=hi).contains(&fa), "{fold}: {window:?}");
+    }
+    let pinned = [21.534448608892724, 21.229738522466857];
+    for (fold, want) in folds.iter().zip(pinned) {
+        assert!(
+            (fold["velocity"].as_f64().unwrap() - want).abs() < 1e-9,
+            "{fold}"
+        );
+    }
+    let lowest = v["lowest_lco_speed"].as_f64().unwrap();
+    let lowest_point = u.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!((lowest - pinned[1]).abs() < 1e-9, "{lowest}");
+    assert!(
+        (0.0..=1e-3).contains(&(lowest_point - lowest)),
+        "{lowest} {lowest_point}"
     );
 }

@@ -326,3 +326,34 @@ fn vertex(
         dof,
     })
 }
+
+#[cfg(test)]
+mod vertex_tests {
+    use super::*;
+
+    /// Closed form: the parabola `U = 21 + (σ − c)²`, `A = 2 + σ` sampled at σ = 0, 0.1,
+    /// 0.2, the turn bracketed by (0.1, 0.2): its vertex is `(c, 21, 2 + c)` to round-off
+    /// (measured: the speed 7.1e-15, the amplitude 3.9e-14, at c = 0.29; allowed 5e-14 and
+    /// 2e-13, 7× and 5×) while within one bracket width of the bracket
+    /// (c = 0.15 inside, c = 0.29 by the limit), and no fold location beyond (c = 0.31, and
+    /// c = −0.5 on the other side).
+    #[test]
+    fn a_fold_vertex_is_located_only_near_its_bracket() {
+        let s = [0.0, 0.1, 0.2];
+        let at = |c: f64| {
+            let u = s.map(|x| 21.0 + (x - c) * (x - c));
+            vertex(s, u, s.map(|x| 2.0 + x), NonlinearDof::Pitch, (0.1, 0.2))
+        };
+        for c in [0.15, 0.29] {
+            let fold = at(c).unwrap_or_else(|| panic!("no fold at c = {c}"));
+            assert!((fold.velocity - 21.0).abs() < 5e-14, "{fold:?}");
+            assert!(
+                (fold.pitch_amplitude_ratio - (2.0 + c)).abs() < 2e-13,
+                "{fold:?}"
+            );
+        }
+        for c in [0.31, -0.5] {
+            assert!(at(c).is_none(), "c = {c}");
+        }
+    }
+}
