@@ -317,7 +317,7 @@ pub(crate) fn merge_all_vanishing(
     vanishing: &[(usize, usize)],
 ) -> Option<(MultiOrbit, Vec<MultiContact>)> {
     let mut order = vanishing.to_vec();
-    order.sort_by(|a, b| b.0.cmp(&a.0));
+    order.sort_by_key(|&(segment, _)| std::cmp::Reverse(segment));
     let mut merged = orbit.clone();
     let mut contacts = Vec::new();
     for &(segment, output) in &order {
