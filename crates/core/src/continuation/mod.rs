@@ -66,8 +66,8 @@
 //! from a settled run ([`multi_orbit_from_run`]) or from the multi-input describing
 //! function's first harmonic ([`multi_orbit_from_df`]) and are followed by the same corrector
 //! ([`follow_multi`]: folds and multiplier crossings as below, grazing of any output located
-//! and carried through into the new signature, a corner located and the branch stopped
-//! there). The residual, Newton, the corrector and the step loop (`course.rs`) are generic
+//! and carried through into the new signature, a corner located and carried through with
+//! its segment swapped for the crossings' other order). The residual, Newton, the corrector and the step loop (`course.rs`) are generic
 //! over `shooting.rs`'s trait; the one-output numbers are unchanged by it.
 //!
 //! **Period doubling.** A real multiplier through −1 is located by regula falsi on
@@ -98,6 +98,8 @@ mod walk;
 
 #[cfg(test)]
 mod flap_tests;
+#[cfg(test)]
+mod multi_corner_tests;
 #[cfg(test)]
 mod multi_df_tests;
 #[cfg(test)]

@@ -9,6 +9,7 @@
 use super::multi_orbit::multi_system_at;
 use super::test_flows::{fd_monodromy, verner};
 use super::*;
+use crate::aero::RationalApproximation;
 use crate::response::ResponseOptions;
 use crate::statespace::StateSpace;
 use crate::test_support::model_text;
@@ -17,7 +18,7 @@ use nalgebra::DVector;
 
 /// Conner's section with the flap freeplay and a second nonlinearity `second` (a JSON
 /// object's fields after `"dof": "pitch"`).
-fn conner_with(second: &str) -> Airfoil {
+pub(super) fn conner_with(second: &str) -> Airfoil {
     let text = model_text("conner-1997").replace(
         r#"[{ "dof": "flap", "gap_deg": 2.12 }]"#,
         &format!(r#"[{{ "dof": "flap", "gap_deg": 2.12 }}, {{ "dof": "pitch", {second} }}]"#),
@@ -26,7 +27,7 @@ fn conner_with(second: &str) -> Airfoil {
 }
 
 /// The start orbit at `u` from β₀/s = 2 on `airfoil` and the system there.
-fn start_at(airfoil: &Airfoil, u: f64) -> (MultiOrbit, StateSpace) {
+pub(super) fn start_at(airfoil: &Airfoil, u: f64) -> (MultiOrbit, StateSpace) {
     let rfa = airfoil.fit_rfa(0.0).unwrap();
     let orbit = multi_orbit_from_run(airfoil, &rfa, u, 2.0, &ResponseOptions::default()).unwrap();
     (orbit, multi_system_at(airfoil, &rfa, u).unwrap())
@@ -90,7 +91,7 @@ fn time_domain(airfoil: &Airfoil, u: f64) -> (f64, f64) {
 }
 
 /// Every point of `b` and its stops and bifurcations, on stderr.
-fn print_points(b: &Branch) {
+pub(super) fn print_points(b: &Branch) {
     eprintln!("stops {:?}; bifurcations {:?}", b.stops, b.bifurcations);
     for p in &b.points {
         eprintln!(
@@ -106,17 +107,65 @@ fn print_points(b: &Branch) {
     }
 }
 
-/// The relative differences `(max|β|/s, period)` of the branch point `p` from the 60-s
-/// exact response at its airspeed ([`time_domain`]).
-fn against_time_domain(airfoil: &Airfoil, p: &BranchPoint) -> (f64, f64) {
-    let (amplitude, period) = time_domain(airfoil, p.summary.velocity);
+/// The relative differences `(max|β|/s, period)` of the branch point `p` from the
+/// `amplitude` and `period` of a time response (`what`), printed.
+fn relative_to(p: &BranchPoint, (amplitude, period): (f64, f64), what: &str) -> (f64, f64) {
     let da = (amplitude - p.summary.pitch_amplitude_ratio).abs() / amplitude;
     let dt = (period - p.summary.period).abs() / period;
     eprintln!(
-        "U {:.4} {}: time domain |β|/s {amplitude:.8} T {period:.8e}; branch {:.8} {:.8e}; rel {da:.2e} {dt:.2e}",
+        "U {:.4} {}: {what} |β|/s {amplitude:.8} T {period:.8e}; branch {:.8} {:.8e}; rel {da:.2e} {dt:.2e}",
         p.summary.velocity, p.summary.signature, p.summary.pitch_amplitude_ratio, p.summary.period
     );
     (da, dt)
+}
+
+/// The relative differences `(max|β|/s, period)` of the branch point `p` from the 60-s
+/// exact response at its airspeed ([`time_domain`]).
+fn against_time_domain(airfoil: &Airfoil, p: &BranchPoint) -> (f64, f64) {
+    let found = time_domain(airfoil, p.summary.velocity);
+    relative_to(p, found, "time domain")
+}
+
+/// The closure `|φ_T(x₀) − x₀|∞ / |x₀|∞` of the branch point `p` under Verner (rtol 1e-12).
+pub(super) fn verner_closure(
+    airfoil: &Airfoil,
+    rfa: &RationalApproximation,
+    p: &BranchPoint,
+) -> f64 {
+    let ss = multi_system_at(airfoil, rfa, p.summary.velocity).unwrap();
+    let x0 = DVector::from_vec(p.summary.state.clone());
+    let back = verner(&ss, &x0, p.summary.period);
+    (&back - &x0).amax() / x0.amax()
+}
+
+/// The stable point of `b` that `keep` accepts with the airspeed nearest `target`.
+pub(super) fn nearest_stable(
+    b: &Branch,
+    target: f64,
+    keep: impl Fn(&BranchPoint) -> bool,
+) -> &BranchPoint {
+    b.points
+        .iter()
+        .filter(|p| p.summary.stable && keep(p))
+        .min_by(|x, y| {
+            (x.summary.velocity - target)
+                .abs()
+                .total_cmp(&(y.summary.velocity - target).abs())
+        })
+        .unwrap()
+}
+
+/// The relative differences `(max|β|/s, period)` of the branch point `p` from the 60-s
+/// exact response from its own state (its last 5 s: [`super::flap_tests::lco_from`]).
+pub(super) fn against_own_run(
+    airfoil: &Airfoil,
+    rfa: &RationalApproximation,
+    p: &BranchPoint,
+) -> (f64, f64) {
+    let ss = multi_system_at(airfoil, rfa, p.summary.velocity).unwrap();
+    let x0 = DVector::from_vec(p.summary.state.clone());
+    let (amplitude, period) = super::flap_tests::lco_from(&ss, &x0, 60.0, 5.0);
+    relative_to(p, (amplitude, period.unwrap()), "60-s run from its state")
 }
 
 /// (c) The branch equals the time domain: at the start (15 m/s) and at the stable branch
@@ -140,16 +189,7 @@ fn the_two_output_branch_equals_the_time_domain() {
     print_points(b);
     assert_eq!(found.amplitudes.len(), b.points.len());
     let start = b.points.iter().find(|p| p.point == 0).unwrap();
-    let other = b
-        .points
-        .iter()
-        .filter(|p| p.summary.stable)
-        .min_by(|x, y| {
-            (x.summary.velocity - 16.5)
-                .abs()
-                .total_cmp(&(y.summary.velocity - 16.5).abs())
-        })
-        .unwrap();
+    let other = nearest_stable(b, 16.5, |_| true);
     for p in [start, other] {
         let (da, dt) = against_time_domain(&airfoil, p);
         assert!(da < 5e-14, "{da:e}");
@@ -207,14 +247,19 @@ fn an_inert_second_nonlinearity_changes_nothing() {
 }
 
 /// The branch followed far both ways (8 … 24 m/s, up to 150 points each): every point a
-/// true orbit of its signature, so a direction ends where one is about to stop being one.
-/// Both ways a segment between crossings of the two outputs shrinks to zero (the flap and
-/// the pitch reach their edges at once, a corner): measured at 15.8234 m/s (segment 2,
-/// max|β|/s 7.4136) and 10.8612 m/s (segment 7, 4.2781); each located, the branch's end
-/// points marked `grazing`, the stop naming the corner and the signature. (Before the
-/// guard, the branch went on through both on "virtual" orbits with a negative duration.)
+/// true orbit of its signature. Both ways a segment between crossings of the two outputs
+/// shrinks to zero (the flap and the pitch reach their edges at once, a corner; the orbit
+/// being symmetric, its mirror image with it): located and marked `grazing`, the branch
+/// goes on with that segment swapped for the crossings' other order (the segment count
+/// unchanged, two segments' letters changed). Measured: forward at 15.8234 m/s (segment 2,
+/// max|β|/s 7.4136: `LG` → `GU`) and 17.8011 m/s (segment 1: `GG` → `UU`); backward at
+/// 10.8612 m/s (segment 7, 4.2781: `LU` → `GG`), then a Neimark–Sacker point, a fold and
+/// a third corner at 10.5091 m/s (segment 6: `GU` → `UG`); each direction ends after its
+/// 150 points. (Before corners were carried through, the branch stopped at the first
+/// corner each way, 15.8234 and 10.8612 m/s, with the same points up to there; before the
+/// corner guard, it went on through them on "virtual" orbits with a negative duration.)
 #[test]
-fn the_two_output_branch_stops_where_its_signature_changes() {
+fn the_two_output_branch_goes_through_its_corners() {
     let airfoil = conner_with(r#""gap_deg": 4.0"#);
     let rfa = airfoil.fit_rfa(0.0).unwrap();
     let (orbit, _) = start_at(&airfoil, 15.0);
@@ -225,16 +270,40 @@ fn the_two_output_branch_stops_where_its_signature_changes() {
     };
     let found = follow_multi(&airfoil, &rfa, &orbit, &options).unwrap();
     let b = &found.branch;
-    eprintln!("stops {:?}; bifurcations {:?}", b.stops, b.bifurcations);
-    let ends = [&b.points[b.points.len() - 1], &b.points[0]];
-    for (stop, end) in b.stops.iter().zip(ends) {
-        assert!(stop.contains("at once"), "{stop}");
-        assert!(stop.contains(&end.summary.signature), "{stop}");
-        assert_eq!(end.bifurcation, Some("grazing"));
+    print_points(b);
+    assert_eq!(b.stops, ["forward: 150 points", "backward: 150 points"]);
+    let mut corners = Vec::new();
+    for (i, p) in b.points.iter().enumerate() {
+        if p.bifurcation != Some("grazing") {
+            continue;
+        }
+        // The backward side is listed reversed: past a corner is before it in the list.
+        let past = if p.point > 0 { i + 1 } else { i - 1 };
+        let old: Vec<&str> = p.summary.signature.split(' ').collect();
+        let new: Vec<&str> = b.points[past].summary.signature.split(' ').collect();
+        assert_eq!(old.len(), new.len(), "{} {}", old.join(" "), new.join(" "));
+        let changed: Vec<usize> = (0..old.len()).filter(|&k| old[k] != new[k]).collect();
+        assert_eq!(changed.len(), 2, "{changed:?}");
+        assert_eq!(changed[1], changed[0] + old.len() / 2, "{changed:?}");
+        corners.push((
+            p.summary.velocity,
+            changed[0],
+            old[changed[0]],
+            new[changed[0]],
+        ));
     }
-    let speeds = [ends[0].summary.velocity, ends[1].summary.velocity];
-    assert!((speeds[0] - 15.8234).abs() < 1e-4, "{speeds:?}");
-    assert!((speeds[1] - 10.8612).abs() < 1e-4, "{speeds:?}");
+    eprintln!("corners {corners:?}");
+    let expected = [
+        (10.5091, 6, "GU", "UG"),
+        (10.8612, 7, "LU", "GG"),
+        (15.8234, 2, "LG", "GU"),
+        (17.8011, 1, "GG", "UU"),
+    ];
+    assert_eq!(corners.len(), expected.len(), "{corners:?}");
+    for (c, e) in corners.iter().zip(expected) {
+        assert!((c.0 - e.0).abs() < 1e-4, "{corners:?}");
+        assert_eq!((c.1, c.2, c.3), (e.1, e.2, e.3), "{corners:?}");
+    }
 }
 
 /// (e) Through a grazing: from the 22 m/s response (β₀/s = 2) the branch `UU UG UL GL LL
@@ -243,8 +312,8 @@ fn the_two_output_branch_stops_where_its_signature_changes() {
 /// segment 0 (`UU`) the upper one: measured at 21.2616 m/s, the grazing orbit's smallest
 /// |margin| 4.6e-13 (bound 5e-12, ≈ 10×; located to 1e-10 of s by regula falsi, which
 /// stopped well below). Past it the flap dips into its gap at both (`UU GU UU`, `LL GL LL`:
-/// four segments more), the new family folds at 21.2297 m/s and ends at a corner
-/// (21.2833 m/s). Against a second method: the orbits on both sides of the contact and the
+/// four segments more), the new family folds at 21.2297 m/s and reaches a corner
+/// (21.2833 m/s), carried through (`multi_corner_tests.rs`; e2e `continue_several.rs`). Against a second method: the orbits on both sides of the contact and the
 /// grazing orbit close under Verner (rtol 1e-12) to 9.0e-13 of the state (bound 1e-11, as
 /// (a)); a stable point on each side (21.4533 m/s, old signature; 21.2405 m/s, new), the
 /// 60-s exact response from its state against the branch: max|β|/s 5.3e-14 and 1.8e-14,
@@ -287,40 +356,20 @@ fn the_two_output_branch_goes_through_a_grazing() {
     let count = |s: &str| s.split(' ').count();
     assert_eq!(count(&past.summary.signature), count(old) + 4);
     assert!(past.summary.velocity < u_g);
-    let mut worst_closure: f64 = 0.0;
-    for p in [&b.points[g + 1], &b.points[g], past, &b.points[g - 2]] {
-        let ss = multi_system_at(&airfoil, &rfa, p.summary.velocity).unwrap();
-        let x0 = DVector::from_vec(p.summary.state.clone());
-        let back = verner(&ss, &x0, p.summary.period);
-        worst_closure = worst_closure.max((&back - &x0).amax() / x0.amax());
-    }
+    let worst_closure = [&b.points[g + 1], &b.points[g], past, &b.points[g - 2]]
+        .map(|p| verner_closure(&airfoil, &rfa, p))
+        .into_iter()
+        .fold(0.0, f64::max);
     eprintln!("closure under Verner around the grazing: {worst_closure:.2e}");
     assert!(worst_closure < 1e-11, "{worst_closure:e}");
     let side = |new: bool, target: f64| {
-        b.points
-            .iter()
-            .filter(|p| p.summary.stable && (p.summary.signature != *old) == new)
-            .min_by(|x, y| {
-                (x.summary.velocity - target)
-                    .abs()
-                    .total_cmp(&(y.summary.velocity - target).abs())
-            })
-            .unwrap()
+        nearest_stable(b, target, |p| (p.summary.signature != *old) == new)
     };
     let fold = b.folds[0].velocity;
     eprintln!("fold of the new family at {fold:.6} m/s");
     assert!(fold < u_g && fold > u_g - 0.1, "{fold}");
     for p in [side(false, u_g + 0.2), side(true, 0.5 * (u_g + fold))] {
-        let ss = multi_system_at(&airfoil, &rfa, p.summary.velocity).unwrap();
-        let x0 = DVector::from_vec(p.summary.state.clone());
-        let (amplitude, period) = super::flap_tests::lco_from(&ss, &x0, 60.0, 5.0);
-        let period = period.unwrap();
-        let da = (amplitude - p.summary.pitch_amplitude_ratio).abs() / amplitude;
-        let dt = (period - p.summary.period).abs() / period;
-        eprintln!(
-            "U {:.4} {}: 60-s run from its state |β|/s {amplitude:.8} T {period:.8e}; branch {:.8} {:.8e}; rel {da:.2e} {dt:.2e}",
-            p.summary.velocity, p.summary.signature, p.summary.pitch_amplitude_ratio, p.summary.period
-        );
+        let (da, dt) = against_own_run(&airfoil, &rfa, p);
         assert!(da < 1e-13, "{da:e}");
         assert!(dt < 3e-13, "{dt:e}");
     }

@@ -2,17 +2,18 @@
 //! pseudo-arclength steps of `course.rs` on the shooting equations of `multi_orbit.rs`,
 //! folds and multipliers through the unit circle found between the points as for one
 //! output (`branch.rs`), and grazing of any output located and carried through into the
-//! new signature (`multi_grazing.rs`); a corner, where two outputs reach their edges at
-//! once, stops the branch.
+//! new signature (`multi_grazing.rs`), as is a corner, where two outputs reach their edges
+//! at once (the segment between their crossings swapped for the other order).
 
 use nalgebra::DVector;
 
 use super::arclength::{locate, Frame};
 use super::branch::{assemble, Branch};
 use super::course::{both_ways, run, Corrected, Course, Step, Visit};
+use super::grazing::TRUE_ORBIT_MARGIN;
 use super::multi_grazing::{
-    contact_dof, margin_of, merge_vanishing, multi_margins, split_crossed, MultiContact,
-    MultiMargin,
+    contact_dof, margin_of, merge_all_vanishing, multi_margins, split_crossed,
+    swap_crossed_corners, MultiContact, MultiMargin,
 };
 use super::multi_orbit::{correct_multi, multi_system_at, MultiOrbit};
 use super::multi_summary::{summarize_multi, Amplitudes};
@@ -55,10 +56,16 @@ const VANISHING: f64 = 0.02;
 /// edge, the segment split at the output's two crossings of that edge a step beyond the
 /// contact; before an excursion vanishes, the excursion merged into its neighbours and the
 /// contact located on the family without it. A direction stops at the speed range, after
-/// `max_points`, when the step falls below `min_step`, at a corner (a segment between
-/// crossings of two outputs shrinking to zero: both at their edges at once; located and
-/// recorded as a `grazing` point, the stop naming it and the signature), at a contact at
-/// the orbit's start, or where no orbit of the new signature is found past a grazing.
+/// `max_points`, when the step falls below `min_step`, at a contact at the orbit's start,
+/// or where no orbit of the new signature is found past a grazing or a corner. A corner (a
+/// segment `k` between crossings of two different outputs `i` then `j` shrinking to zero:
+/// both at their edges at once) is located as a grazing is (its margin `τ_k / T`, to
+/// 1e-10), recorded as a `grazing` point, and carried through: a step beyond it the
+/// family's "virtual" orbit (`τ_k < 0`) has segment `k` replaced by output `i` still in its
+/// previous region and output `j` already in its next (`j` crossing first), durations
+/// `τ_{k−1} + τ_k`, `−τ_k`, `τ_{k+1} + τ_k`, corrected by Newton's method and kept when
+/// every margin is positive; the monodromy is continuous there (every field continuous at
+/// both edges: no saltation), and so are the multipliers.
 pub fn follow_multi(
     airfoil: &Airfoil,
     rfa: &RationalApproximation,
@@ -135,9 +142,9 @@ impl<'a> Visit<'a, MultiOrbit> for MultiWalk<'a> {
         let (ds, speed) = (self.course.ds, t_new[t_new.len() - 1]);
         self.course.push(summary, ds, speed, false, None);
         self.amplitudes.push(amplitudes);
-        let soon = margins
+        let soon: Vec<MultiContact> = margins
             .iter()
-            .find(|m| {
+            .filter(|m| {
                 matches!(
                     m.contact,
                     MultiContact::Vanishing { .. } | MultiContact::AtStart
@@ -147,13 +154,20 @@ impl<'a> Visit<'a, MultiOrbit> for MultiWalk<'a> {
                         .iter()
                         .any(|p| p.contact == m.contact && p.value > m.value)
             })
-            .copied();
+            .map(|m| m.contact)
+            .collect();
+        // Every excursion about to vanish (a symmetric orbit's two vanish at once).
+        let vanishing: Vec<(usize, usize)> = soon
+            .iter()
+            .filter_map(|c| match *c {
+                MultiContact::Vanishing { segment, output } => Some((segment, output)),
+                _ => None,
+            })
+            .collect();
         self.margins = margins;
         self.course.advance(w_new, t_new, iterations);
-        match soon.map(|m| m.contact) {
-            Some(MultiContact::Vanishing { segment, output }) => {
-                self.past_vanishing(segment, output)
-            }
+        match soon.first().copied() {
+            Some(MultiContact::Vanishing { .. }) => self.past_vanishing(&vanishing),
             Some(contact) => Ok(Some(format!(
                 "grazing ahead of the {} output near {:.3} m/s ({}: an excursion about to vanish, not continued through; signature {})",
                 contact_dof(&ss, contact),
@@ -169,8 +183,8 @@ impl<'a> Visit<'a, MultiOrbit> for MultiWalk<'a> {
 impl MultiWalk<'_> {
     /// The contact `c` crossed between the last point and the next: located by regula
     /// falsi on its margin along the arclength and recorded as a grazing point. An
-    /// appearing extremum is carried through ([`MultiWalk::past_appearing`]); at a corner
-    /// or the start's contact the direction stops (`Some` reason).
+    /// appearing extremum and a corner are carried through ([`MultiWalk::past_contact`]);
+    /// at the start's contact the direction stops (`Some` reason).
     fn grazing(&mut self, c: MultiMargin) -> Result<Option<String>, ContinuationError> {
         let Some(here) = self
             .margins
@@ -227,7 +241,14 @@ impl MultiWalk<'_> {
                 },
                 Some(t_g),
             ) => {
-                let onward = self.past_appearing((w_g, t_g), sigma, (segment, output, maximum))?;
+                let contact = (segment, output, maximum);
+                let split = |ss: &StateSpace, o: &MultiOrbit| split_crossed(ss, o, contact);
+                let onward = self.past_contact((w_g, t_g), sigma, split)?;
+                Ok((!onward).then(|| format!("{stop}: no orbit of the new signature past it")))
+            }
+            (MultiContact::Corner { segment }, Some(t_g)) => {
+                let swap = |ss: &StateSpace, o: &MultiOrbit| swap_crossed_corners(ss, o, segment);
+                let onward = self.past_contact((w_g, t_g), sigma, swap)?;
                 Ok((!onward).then(|| format!("{stop}: no orbit of the new signature past it")))
             }
             _ => Ok(Some(format!("{stop}: not continued through"))),
@@ -273,26 +294,27 @@ impl MultiWalk<'_> {
         Ok(true)
     }
 
-    /// Past the grazing orbit `w_g` (tangent `t_g`, `sigma` from the last point) of the
-    /// appearing `contact` (segment, output, maximum): the family's "virtual" solution a
-    /// step `h` beyond it (from the rest of the step, at least half the step; halved up to
-    /// 5 times) split at the output's edge crossings of every extremum beyond its edge
-    /// there ([`split_crossed`]: a symmetric orbit grazes at two extrema at once) and
-    /// corrected at its airspeed, kept when every margin of it is positive (a true orbit of
-    /// the new signature): recorded, and the branch goes on in its family. `false` when
-    /// none is.
-    fn past_appearing(
+    /// Past the grazing orbit `w_g` (tangent `t_g`, `sigma` from the last point) of an
+    /// appearing extremum or a corner: the family's "virtual" solution a step `h` beyond it
+    /// (from the rest of the step, at least half the step; halved up to 5 times)
+    /// re-segmented by `resegment` (an appearing extremum: split at the output's edge
+    /// crossings of every extremum beyond its edge there, [`split_crossed`]; a corner: its
+    /// segment swapped for the crossings' other order, [`swap_crossed_corners`]; a
+    /// symmetric orbit meets two contacts at once) and corrected at its airspeed, kept when
+    /// every margin of it is positive (a true orbit of the new signature): recorded, and
+    /// the branch goes on in its family. `false` when none is.
+    fn past_contact(
         &mut self,
         (w_g, t_g): (DVector<f64>, DVector<f64>),
         sigma: f64,
-        contact: (usize, usize, bool),
+        resegment: impl Fn(&StateSpace, &MultiOrbit) -> Option<MultiOrbit>,
     ) -> Result<bool, ContinuationError> {
         let (airfoil, rfa) = (self.course.airfoil, self.course.rfa);
         let mut h = (self.course.ds - sigma).max(0.5 * self.course.ds);
         for _ in 0..6 {
             let beyond = self.course.frame.point_at(airfoil, rfa, &w_g, &t_g, h);
             if let Some((_, virtual_orbit, ss)) = beyond {
-                let Some(guess) = split_crossed(&ss, &virtual_orbit, contact) else {
+                let Some(guess) = resegment(&ss, &virtual_orbit) else {
                     return Ok(false);
                 };
                 let corrected = correct_multi(&ss, &guess);
@@ -311,19 +333,22 @@ impl MultiWalk<'_> {
         Ok(false)
     }
 
-    /// The excursion `segment` of output `output` about to vanish past the last point
-    /// (a true orbit, `τ_k / T` below [`VANISHING`] and falling): the family with it is
-    /// singular at the contact (`τ_k ∝ √|U − U_g|`), so the contact is located on the
-    /// family without it. The last orbit merged ([`merge_vanishing`]) and corrected at its
-    /// airspeed is that family's "virtual" orbit, its extremum just beyond the edge; it is
-    /// followed the way the branch was going, in steps from 1e-4 doubling up to
-    /// 20 × `max_step`, until that extremum's margin turns positive, then regula falsi
-    /// locates the grazing orbit, recorded; the branch goes on from it.
+    /// The excursions `vanishing` (`(segment, output)`, the first the one named in a stop)
+    /// about to vanish past the last point (a true orbit, `τ_k / T` below [`VANISHING`]
+    /// and falling; a symmetric orbit's two at once): the family with them is singular at
+    /// the contact (`τ_k ∝ √|U − U_g|`), so the contact is located on the family without
+    /// them. The last orbit with all of them merged ([`merge_all_vanishing`]; merging one of
+    /// a symmetric pair leaves the other's duration negative, an orbit of no true family)
+    /// and corrected at its airspeed is that family's "virtual" orbit, its extrema just
+    /// beyond their edges; it is followed the way the branch was going, in steps from 1e-4
+    /// doubling up to 20 × `max_step`, until the least of those extrema's margins turns
+    /// positive, then regula falsi locates the grazing orbit, recorded when every other
+    /// margin of it is positive (a true orbit); the branch goes on from it.
     fn past_vanishing(
         &mut self,
-        segment: usize,
-        output: usize,
+        vanishing: &[(usize, usize)],
     ) -> Result<Option<String>, ContinuationError> {
+        let (segment, output) = vanishing[0];
         let c = &self.course;
         let (airfoil, rfa) = (c.airfoil, c.rfa);
         let orbit = c.frame.sc.orbit(&c.frame.template, &c.w);
@@ -335,13 +360,19 @@ impl MultiWalk<'_> {
                 orbit.velocity
             )))
         };
-        let Some((guess, contact)) = merge_vanishing(&orbit, segment, output) else {
+        let Some((guess, contacts)) = merge_all_vanishing(&orbit, vanishing) else {
             return stop("past it the orbit stays in one region");
         };
         let Ok(merged) = correct_multi(&ss, &guess) else {
             return stop("the orbit without the excursion is not found");
         };
-        let Some(here) = margin_of(&ss, &merged, contact) else {
+        let least = |ss: &StateSpace, o: &MultiOrbit| {
+            contacts
+                .iter()
+                .map(|&c| margin_of(ss, o, c))
+                .try_fold(f64::INFINITY, |m, v| v.map(|v| m.min(v)))
+        };
+        let Some(here) = least(&ss, &merged) else {
             return stop("the orbit without the excursion has no extremum there");
         };
         let speed = c.t[c.t.len() - 1];
@@ -350,7 +381,7 @@ impl MultiWalk<'_> {
         }
         let c = &self.course;
         let point = |s: f64| c.frame.point_at(airfoil, rfa, &c.w, &c.t, s);
-        let margin = |s: f64| point(s).and_then(|(_, o, ss)| margin_of(&ss, &o, contact));
+        let margin = |s: f64| point(s).and_then(|(_, o, ss)| least(&ss, &o));
         let mut sigma = (here >= 0.0).then_some(0.0);
         let (mut a, mut fa, mut b) = (0.0, here, 1e-4);
         while sigma.is_none() && b <= 20.0 * c.options.max_step {
@@ -364,6 +395,14 @@ impl MultiWalk<'_> {
         let Some((w_g, grazing_orbit, ss_g)) = sigma.and_then(point) else {
             return stop("the grazing orbit could not be located");
         };
+        let past_edge = multi_margins(&ss_g, &grazing_orbit)
+            .iter()
+            .any(|m| !contacts.contains(&m.contact) && m.value < -TRUE_ORBIT_MARGIN);
+        if past_edge {
+            return stop(
+                "at the grazing orbit another contact is past its edge (not a true orbit)",
+            );
+        }
         let Some(t_g) = c.tangent_at(&w_g)? else {
             return stop("singular tangent at the grazing orbit");
         };
