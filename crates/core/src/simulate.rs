@@ -18,8 +18,7 @@ use thiserror::Error;
 
 use freeplay_ode::{
     integrate, propagate, BoundGuard, DeadBand, Direction, Event, EventDetector, ExactFlow,
-    ExactObserver, ExactOptions, Linear, OdeError, Options, RowPack, Sampler, Stats, StopReason,
-    TangentSet,
+    ExactObserver, ExactOptions, Linear, OdeError, Options, Sampler, Stats, StopReason, TangentSet,
 };
 
 use crate::statespace::StateSpace;
@@ -144,43 +143,18 @@ pub struct Sample {
     pub w_le: f64,
 }
 
-/// The recorded outputs' rows (α, α̇, h, ḣ, w_le, β, β̇: [`output_rows`]), evaluated
-/// together (bit for bit their `dot` products, [`RowPack`]).
-pub(crate) struct SampleRows<const N: usize> {
-    pack: RowPack<N, 8>,
-}
-
-impl<const N: usize> SampleRows<N> {
-    pub(crate) fn new(rows: &[SVector<f64, N>; 7]) -> SampleRows<N> {
-        let lanes: [SVector<f64, N>; 8] =
-            std::array::from_fn(|r| rows.get(r).copied().unwrap_or_else(SVector::zeros));
-        SampleRows {
-            pack: RowPack::new(&lanes),
-        }
-    }
-
-    /// Record the sample at `t` of the state `x`, and the flap's β, β̇ into `flap` when
-    /// given.
+impl Sample {
+    /// The sample at `t` of the state `x` with the output rows `rows` (α, α̇, h, ḣ, w_le,
+    /// β, β̇: [`output_rows`]).
     #[inline(always)]
-    pub(crate) fn record(
-        &self,
-        t: f64,
-        x: &SVector<f64, N>,
-        samples: &mut Vec<Sample>,
-        flap: Option<&mut (Vec<f64>, Vec<f64>)>,
-    ) {
-        let d = self.pack.dots(x);
-        samples.push(Sample {
+    fn at<const N: usize>(rows: &[SVector<f64, N>; 7], t: f64, x: &SVector<f64, N>) -> Sample {
+        Sample {
             t,
-            alpha: d[0],
-            alpha_dot: d[1],
-            h: d[2],
-            h_dot: d[3],
-            w_le: d[4],
-        });
-        if let Some((beta, beta_dot)) = flap {
-            beta.push(d[5]);
-            beta_dot.push(d[6]);
+            alpha: rows[0].dot(x),
+            alpha_dot: rows[1].dot(x),
+            h: rows[2].dot(x),
+            h_dot: rows[3].dot(x),
+            w_le: rows[4].dot(x),
         }
     }
 }
@@ -484,7 +458,7 @@ where
 {
     let n = ss.size();
     let start = padded_vector::<N>(x0);
-    let rows = SampleRows::new(&output_rows::<N>(ss));
+    let rows = output_rows::<N>(ss);
     let band_row = padded_vector::<N>(&ss.outputs.band);
     let band_rate_row = padded_vector::<N>(&ss.outputs.band_rate);
     let scale = x0.amax().max(f64::MIN_POSITIVE);
@@ -500,7 +474,11 @@ where
                 0.0,
                 options.output_interval,
                 |t: f64, x: &SVector<f64, N>| {
-                    rows.record(t, x, &mut samples, has_flap.then_some(&mut flap));
+                    samples.push(Sample::at(&rows, t, x));
+                    if has_flap {
+                        flap.0.push(rows[5].dot(x));
+                        flap.1.push(rows[6].dot(x));
+                    }
                 },
             ),
             EventDetector::new(
@@ -608,7 +586,7 @@ fn measured<const N: usize>(
 
 /// Collects samples and Poincaré points from the exact propagator.
 struct ExactRecorder<'a, const N: usize> {
-    rows: SampleRows<N>,
+    rows: [SVector<f64, N>; 7],
     samples: &'a mut Vec<Sample>,
     flap: Option<&'a mut (Vec<f64>, Vec<f64>)>,
     poincare: &'a mut Vec<PoincarePoint>,
@@ -617,8 +595,11 @@ struct ExactRecorder<'a, const N: usize> {
 impl<const N: usize> ExactObserver<N> for ExactRecorder<'_, N> {
     #[inline(always)]
     fn sample(&mut self, t: f64, x: &SVector<f64, N>) {
-        self.rows
-            .record(t, x, self.samples, self.flap.as_deref_mut());
+        self.samples.push(Sample::at(&self.rows, t, x));
+        if let Some((beta, beta_dot)) = self.flap.as_deref_mut() {
+            beta.push(self.rows[5].dot(x));
+            beta_dot.push(self.rows[6].dot(x));
+        }
     }
 
     fn extremum(&mut self, t: f64, alpha: f64, maximum: bool) {
@@ -654,7 +635,7 @@ fn run_exact<const N: usize>(
     let mut tangents = tangent_set::<N>(request, n, measure_from);
     let outcome = {
         let mut recorder = ExactRecorder {
-            rows: SampleRows::new(&rows),
+            rows,
             samples: &mut samples,
             flap: ss.outputs.beta.as_ref().map(|_| &mut flap),
             poincare: &mut poincare,

@@ -18,8 +18,8 @@ use freeplay_ode::{
 
 use super::{
     advance_system, measured, output_rows, padded_matrix, padded_vector, sample_buffer,
-    tangent_set, verner, PoincarePoint, Sample, SampleRows, Simulation, SimulationError,
-    SimulationOptions, TangentLyapunov, TangentRequest,
+    tangent_set, verner, PoincarePoint, Sample, Simulation, SimulationError, SimulationOptions,
+    TangentLyapunov, TangentRequest,
 };
 use crate::statespace::StateSpace;
 
@@ -80,7 +80,7 @@ fn multi_dead_band<const N: usize, const M: usize>(ss: &StateSpace) -> MultiDead
 /// Collects samples, output 0's extrema and each output's switches from the exact
 /// propagator.
 struct Recorder<'a, const N: usize> {
-    rows: SampleRows<N>,
+    rows: [SVector<f64, N>; 7],
     samples: &'a mut Vec<Sample>,
     flap: Option<&'a mut (Vec<f64>, Vec<f64>)>,
     poincare: &'a mut Vec<PoincarePoint>,
@@ -88,8 +88,11 @@ struct Recorder<'a, const N: usize> {
 
 impl<const N: usize, const M: usize> MultiExactObserver<N, M> for Recorder<'_, N> {
     fn sample(&mut self, t: f64, x: &SVector<f64, N>) {
-        self.rows
-            .record(t, x, self.samples, self.flap.as_deref_mut());
+        self.samples.push(Sample::at(&self.rows, t, x));
+        if let Some((beta, beta_dot)) = self.flap.as_deref_mut() {
+            beta.push(self.rows[5].dot(x));
+            beta_dot.push(self.rows[6].dot(x));
+        }
     }
 
     fn extremum(&mut self, t: f64, j: usize, alpha: f64, maximum: bool) {
@@ -117,7 +120,7 @@ pub(super) fn run_exact<const N: usize>(
     let mut tangents = tangent_set::<N>(request, n, measure_from);
     let outcome = {
         let mut recorder = Recorder {
-            rows: SampleRows::new(&output_rows::<N>(ss)),
+            rows: output_rows::<N>(ss),
             samples: &mut samples,
             flap: ss.outputs.beta.as_ref().map(|_| &mut flap),
             poincare: &mut poincare,

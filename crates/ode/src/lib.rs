@@ -58,7 +58,6 @@ pub mod error;
 pub mod multi;
 pub mod observer;
 pub mod region;
-pub mod row_pack;
 pub mod scan;
 pub mod solver;
 pub mod step;
@@ -81,7 +80,6 @@ pub use observer::{
     BoundGuard, DenseStep, Event, EventDetector, EventFn, Linear, Observer, Sampler,
 };
 pub use region::{Exit, Region};
-pub use row_pack::RowPack;
 pub use scan::Direction;
 pub use solver::{integrate, Outcome, Stats, StopReason};
 pub use step::{rk_step, RkStep};

@@ -8,7 +8,6 @@ use super::transition::Transition;
 use crate::deadband::DeadBand;
 use crate::error::OdeError;
 use crate::region::Region;
-use crate::row_pack::RowPack;
 
 /// Degree of the Taylor polynomials (scalar and vector) used inside one cell. With
 /// `ρ·τ ≤ 1/2` the first neglected term is below `2^{-19}/19! ≈ 1.6e-23` of the state.
@@ -29,46 +28,17 @@ const CELL_RHO: f64 = 0.5;
 
 /// The rows that give one scalar output `α = c·x` under one region's field: its value
 /// and first two rates on the cell grid, and its Taylor polynomial about any state.
-/// The rows are kept as [`RowPack`]s too, which evaluate them together (bit for bit
-/// nalgebra's `dot`, row by row).
 #[derive(Debug, Clone)]
 pub(crate) struct OutputRows<const N: usize> {
     /// `α, α̇, α̈` at the interior sub-grid points `j·h_c` (`j = 1 … m−1`, index `j − 1`) as
-    /// affine functionals `row·x₀ + constant` of the interval's start state (the fourth
-    /// lane unused).
-    pub grid_rows: Vec<RowPack<N, 4>>,
+    /// affine functionals `row·x₀ + constant` of the interval's start state.
+    pub grid_rows: Vec<[SVector<f64, N>; 3]>,
     /// The constants of `grid_rows`.
     pub grid_constants: Vec<[f64; 3]>,
     /// `c A^k`, `k = 0 … K`.
     pub taylor_rows: Vec<SVector<f64, N>>,
     /// `c A^{k−1} b` (`k ≥ 1`; 0 for `k = 0`).
-    pub taylor_constants: [f64; TAYLOR_DEGREE + 1],
-    /// `taylor_rows` packed (lanes `K + 1` on unused).
-    pub taylor_pack: RowPack<N, TAYLOR_LANES>,
-    /// `c, cA, cA²` packed (the fourth lane unused).
-    pub value_pack: RowPack<N, 4>,
-}
-
-/// `k!` for `k = 0 … TAYLOR_DEGREE`: exact in `f64` (`18! < 2^53`), so the same numbers
-/// as the running product `1·2·…·k`.
-const FACTORIALS: [f64; TAYLOR_DEGREE + 1] = {
-    let mut f = [1.0; TAYLOR_DEGREE + 1];
-    let mut k = 1;
-    while k <= TAYLOR_DEGREE {
-        f[k] = f[k - 1] * k as f64;
-        k += 1;
-    }
-    f
-};
-
-/// Lanes of the packed Taylor rows: `TAYLOR_DEGREE + 1` rounded up to a multiple of 4.
-const TAYLOR_LANES: usize = (TAYLOR_DEGREE + 1).div_ceil(4) * 4;
-
-/// The pack of `rows` with zero rows after them up to `L` lanes.
-fn padded_pack<const N: usize, const L: usize>(rows: &[SVector<f64, N>]) -> RowPack<N, L> {
-    let lanes: [SVector<f64, N>; L] =
-        std::array::from_fn(|r| rows.get(r).copied().unwrap_or_else(SVector::zeros));
-    RowPack::new(&lanes)
+    pub taylor_constants: Vec<f64>,
 }
 
 impl<const N: usize> OutputRows<N> {
@@ -102,27 +72,24 @@ impl<const N: usize> OutputRows<N> {
                 constants[i] += rows[i].dot(&cell.gamma);
                 rows[i] = cell.phi.transpose() * rows[i];
             }
-            grid_rows.push(padded_pack(&rows));
+            grid_rows.push(rows);
             grid_constants.push(constants);
         }
         OutputRows {
             grid_rows,
             grid_constants,
-            taylor_pack: padded_pack(&taylor_rows),
-            value_pack: padded_pack(&taylor_rows[..3]),
             taylor_rows,
-            taylor_constants: std::array::from_fn(|k| taylor_constants[k]),
+            taylor_constants,
         }
     }
 
     /// `[α, α̇, α̈]` at `x`.
     #[inline(always)]
     pub(crate) fn values(&self, x: &SVector<f64, N>) -> [f64; 3] {
-        let d = self.value_pack.dots(x);
         [
-            d[0],
-            d[1] + self.taylor_constants[1],
-            d[2] + self.taylor_constants[2],
+            self.taylor_rows[0].dot(x),
+            self.taylor_rows[1].dot(x) + self.taylor_constants[1],
+            self.taylor_rows[2].dot(x) + self.taylor_constants[2],
         ]
     }
 
@@ -130,18 +97,29 @@ impl<const N: usize> OutputRows<N> {
     /// `x0`.
     #[inline(always)]
     pub(crate) fn grid_values(&self, j: usize, x0: &SVector<f64, N>) -> [f64; 3] {
-        let d = self.grid_rows[j - 1].dots(x0);
+        let rows = &self.grid_rows[j - 1];
         let k = &self.grid_constants[j - 1];
-        [d[0] + k[0], d[1] + k[1], d[2] + k[2]]
+        [
+            rows[0].dot(x0) + k[0],
+            rows[1].dot(x0) + k[1],
+            rows[2].dot(x0) + k[2],
+        ]
     }
 
-    /// The Taylor polynomial of `α(τ)` about `x`: `a_k = (c A^k x + c A^{k−1} b)/k!`.
+    /// The Taylor polynomial of `α(τ)` about `x`.
     #[inline]
     pub(crate) fn poly(&self, x: &SVector<f64, N>) -> Poly {
-        let d = self.taylor_pack.dots(x);
         let mut a = [0.0; TAYLOR_DEGREE + 1];
-        for k in 0..=TAYLOR_DEGREE {
-            a[k] = (d[k] + self.taylor_constants[k]) / FACTORIALS[k];
+        let mut factorial = 1.0;
+        for (k, (coefficient, (row, constant))) in a
+            .iter_mut()
+            .zip(self.taylor_rows.iter().zip(&self.taylor_constants))
+            .enumerate()
+        {
+            if k > 0 {
+                factorial *= k as f64;
+            }
+            *coefficient = (row.dot(x) + constant) / factorial;
         }
         Poly { a }
     }

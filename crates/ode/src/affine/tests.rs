@@ -611,38 +611,3 @@ fn offset_band_is_the_centred_band_shifted() {
         Region::Lower
     );
 }
-
-/// The packed output rows give the numbers of one `dot` per row, bit for bit: the
-/// Taylor coefficients `(c A^k x + c A^{k−1} b)/k!` (`k!` as the running product), the
-/// values `[α, α̇, α̈]`, on a 12-state system with entries of mixed sign and size.
-#[test]
-fn packed_output_rows_are_the_rows_dots() {
-    use super::flow::{OutputRows, TAYLOR_DEGREE};
-    const N: usize = 12;
-    let entry = |i: usize, j: usize| ((i * 7 + j * 13) % 17) as f64 / 17.0 - 0.45;
-    let a = SMatrix::<f64, N, N>::from_fn(|i, j| 30.0 * entry(i, j));
-    let b = SVector::<f64, N>::from_fn(|i, _| entry(i, 3));
-    let c = SVector::<f64, N>::from_fn(|i, _| entry(i, 5));
-    let cell = Transition::new(&a, &b, 0.01);
-    let rows = OutputRows::new(&a, &b, &c, &cell, 4);
-    for trial in 0..20 {
-        let x = SVector::<f64, N>::from_fn(|i, _| {
-            entry(i + trial, trial) * 10f64.powi(trial as i32 % 5)
-        });
-        let p = rows.poly(&x);
-        let mut factorial = 1.0;
-        for k in 0..=TAYLOR_DEGREE {
-            if k > 0 {
-                factorial *= k as f64;
-            }
-            let direct = (rows.taylor_rows[k].dot(&x) + rows.taylor_constants[k]) / factorial;
-            assert_eq!(p.a[k].to_bits(), direct.to_bits(), "coefficient {k}");
-        }
-        let v = rows.values(&x);
-        assert_eq!(v[0].to_bits(), rows.taylor_rows[0].dot(&x).to_bits());
-        for (k, value) in v.iter().enumerate().skip(1) {
-            let direct = rows.taylor_rows[k].dot(&x) + rows.taylor_constants[k];
-            assert_eq!(value.to_bits(), direct.to_bits(), "value {k}");
-        }
-    }
-}
