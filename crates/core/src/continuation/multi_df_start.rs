@@ -157,7 +157,7 @@ pub fn multi_df_lco_with(
     })
 }
 
-/// The exact periodic orbit near the multi-input DF LCO `df` (see the [module docs](self))
+/// The exact periodic orbit near the multi-input DF LCO `df` (first harmonic, else the time response)
 /// and the path that reached it.
 pub fn multi_orbit_from_df(
     airfoil: &Airfoil,
