@@ -23,7 +23,9 @@ pub struct StartArgs {
     pub from_run: Option<String>,
     /// Start from the describing-function LCO of amplitude A/s (> 1) at its DF speed,
     /// stable or unstable: its first harmonic corrected by Newton's method, e.g. `1.5`
-    /// (with two nonlinearities the multi-input DF's, A/s the classified one's).
+    /// (with two nonlinearities the multi-input DF's, A/s the classified one's; where
+    /// Newton fails on its harmonic, the orbit the time response from it settles on:
+    /// `df_start` in the JSON).
     #[arg(long, allow_negative_numbers = true)]
     pub from_df: Option<f64>,
     /// `--from-df`: how the describing function's Q(k) is evaluated: interpolated from a
