@@ -181,12 +181,10 @@ fn bench(c: &mut Criterion) {
 /// only). Their differences: classification, recording, the switches (per switch).
 fn breakdown(airfoil: &Airfoil, systems: &[StateSpace], a0: &[f64]) {
     use freeplay_core::response::reference_angle;
-    use freeplay_core::simulate::simulate;
+    use freeplay_core::simulate::{dead_band, simulate};
     use freeplay_ode::{propagate, DeadBand, ExactFlow, ExactOptions, TangentSet};
     const N: usize = 12;
     let options = ResponseOptions::default();
-    let matrix = |m: &nalgebra::DMatrix<f64>| SMatrix::<f64, N, N>::from_fn(|r, c| m[(r, c)]);
-    let vector = |v: &nalgebra::DVector<f64>| SVector::<f64, N>::from_fn(|r, _| v[r]);
     let mut points = Vec::new();
     for ss in systems.iter().filter(|ss| ss.size() == N) {
         for &r in a0 {
@@ -195,13 +193,7 @@ fn breakdown(airfoil: &Airfoil, systems: &[StateSpace], a0: &[f64]) {
                 continue;
             }
             let alpha0 = r * reference_angle(ss);
-            let system = DeadBand {
-                a: ss.a.each_ref().map(matrix),
-                b: ss.b.each_ref().map(vector),
-                c: vector(&ss.outputs.band),
-                s: ss.gap,
-                centre: ss.law.offset,
-            };
+            let system: DeadBand<N> = dead_band(ss);
             let far = DeadBand {
                 centre: 1e6,
                 ..system.clone()
@@ -251,7 +243,9 @@ fn breakdown(airfoil: &Airfoil, systems: &[StateSpace], a0: &[f64]) {
             .map(|(ss, _, alpha0, system, away)| {
                 let flow = ExactFlow::new(if far { away } else { system }, options.output_interval)
                     .unwrap();
-                let x0 = vector(&ss.initial_state(airfoil, *alpha0).unwrap());
+                let x0 = SVector::<f64, N>::from_column_slice(
+                    ss.initial_state(airfoil, *alpha0).unwrap().as_slice(),
+                );
                 let bound = options
                     .simulation_options(ss, *alpha0)
                     .unwrap()

@@ -310,7 +310,10 @@ pub fn advance(
     }
 }
 
-fn dead_band<const N: usize>(ss: &StateSpace) -> DeadBand<N> {
+/// The single-output switched system of `ss` for the exact propagator and Verner: its
+/// three regions' matrices and forcings and the band output, zero-padded to `N ≥
+/// ss.size()` states; the band `|c·x − offset| ≤ gap` (rad, or m on plunge).
+pub fn dead_band<const N: usize>(ss: &StateSpace) -> DeadBand<N> {
     DeadBand {
         a: ss.a.each_ref().map(padded_matrix::<N>),
         b: ss.b.each_ref().map(padded_vector::<N>),
